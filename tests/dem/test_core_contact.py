@@ -74,16 +74,18 @@ def test_damping_ratio_and_times():
         c.hertz_contact_time(1.0, 1.0, 1.0, 0.0)
 
 
-def test_normal_force_kernel_is_hertz_and_clipped():
+def test_normal_force_kernel_is_hertz_and_unclipped():
     e_star, r_star, m_star = 3e6, 0.0025, 1e-3
     d = 1e-5
     fn, fe, kn = c.normal_force(d, 0.0, e_star, r_star, m_star, -0.2)
     assert fe == pytest.approx(4.0 / 3.0 * e_star * math.sqrt(r_star) * d**1.5, rel=1e-12)
     assert fn == pytest.approx(fe)
     assert kn == pytest.approx(4.0 / 3.0 * e_star * math.sqrt(r_star * d))
-    # separating fast: the damped force would be attractive -> clipped at zero
-    fn, _, _ = c.normal_force(d, 100.0, e_star, r_star, m_star, -0.2)
-    assert fn == 0.0
+    # separating fast: the damped force is attractive, as in LIGGGHTS 3.8 (limitForce off)
+    fn, fe, _ = c.normal_force(d, 100.0, e_star, r_star, m_star, -0.2)
+    gamma_n = 2.0 * math.sqrt(5.0 / 6.0) * 0.2 * math.sqrt(2.0 * e_star * math.sqrt(r_star * d) * m_star)
+    assert fn == pytest.approx(fe - gamma_n * 100.0, rel=1e-12)
+    assert fn < 0.0
 
 
 def test_tangential_kernel_sticks_then_slides_at_coulomb_limit():

@@ -21,11 +21,11 @@ R = 0.005  # sphere radius [m]
 G = 9.81
 
 
-def _impact(glass, e, pair: bool, damping="edem", v0=1.0, sensor=False):
+def _impact(glass, e, pair: bool, v0=1.0, sensor=False):
     sim = dem.Simulation(
         dem.Box((-0.1, -0.1, -0.1), (0.1, 0.1, 0.1)), gravity=(0, 0, 0), threads=1, sensor_every=1
     )
-    sim.set_interaction(glass, glass, dem.Interaction(e, 0.0, damping=damping))
+    sim.set_interaction(glass, glass, dem.Interaction(e, 0.0))
     if pair:
         sim.add_spheres([[0, 0, 1.01 * R], [0, 0, -1.01 * R]], R, glass, velocities=[[0, 0, -v0], [0, 0, v0]])
     else:
@@ -39,13 +39,14 @@ def _impact(glass, e, pair: bool, damping="edem", v0=1.0, sensor=False):
 @pytest.mark.parametrize("e", [0.2, 0.5, 0.9])
 @pytest.mark.parametrize("pair", [False, True], ids=["sphere-plane", "sphere-sphere"])
 def test_restitution(glass, e, pair):
-    # damping="exact": the rebound restitution equals the input
-    sim = _impact(glass, e, pair, damping="exact")
+    # EDEM/LIGGGHTS damping formula with the unclipped normal force: the rebound
+    # restitution is the input e (issue 3: within 2 %), and the independent ODE of the
+    # damped Hertz spring says the same
+    sim = _impact(glass, e, pair)
     vz = sim.particles.velocities[0, 2]
     assert vz == pytest.approx(e * 1.0, rel=0.02)
-    # EDEM/LIGGGHTS damping formula: the rebound follows the ODE of that model (independent integration)
-    sim = _impact(glass, e, pair, damping="edem")
-    assert sim.particles.velocities[0, 2] == pytest.approx(hertz_restitution(damping_ratio(e)), rel=0.02)
+    assert hertz_restitution(damping_ratio(e)) == pytest.approx(e, rel=1e-6)
+    assert vz == pytest.approx(hertz_restitution(damping_ratio(e)), rel=0.02)
 
 
 def test_hertz_contact_time(glass):

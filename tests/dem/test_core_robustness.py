@@ -116,7 +116,7 @@ def test_periodic_axis_wraps_and_collides_across_the_boundary(glass):
         dt=2e-6,
         threads=1,
     )
-    sim.set_interaction(glass, glass, dem.Interaction(0.5, 0.0, damping="exact"))
+    sim.set_interaction(glass, glass, dem.Interaction(0.5, 0.0))
     sim.add_spheres(
         [[0.0055, 0.05, 0.05], [0.0945, 0.05, 0.05]], R, glass, velocities=[[-1, 0, 0], [1, 0, 0]]
     )

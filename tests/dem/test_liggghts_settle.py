@@ -25,12 +25,10 @@ DATA = ROOT / "tests" / "data" / "liggghts"
 # "settle": issue 3's case (20,000 spheres, 1 s). "settle_20layers": the first 7,220 spheres
 # (20 lattice layers) of the same lattice, 0.8 s -- a cheaper variant proposed for CI.
 CASES = ["settle", "settle_20layers"]
-# Running our engine through the settle takes far longer than the suite's budget at present
-# (a long run slows down and its memory grows: an open engine defect, see issue 3), so the
-# engine-vs-LIGGGHTS comparison runs only on request: WHEELLOADER_LIGGGHTS_COMPARE=1 runs the
-# 20-layer variant, WHEELLOADER_LIGGGHTS_COMPARE=full both cases.
+# The 20-layer variant (7,220 spheres, 80,000 steps, ~1.5 min on one core) runs in the suite;
+# the full case (20,000 spheres, 100,000 steps, ~6 min) when WHEELLOADER_LIGGGHTS_COMPARE=full.
 _COMPARE = os.environ.get("WHEELLOADER_LIGGGHTS_COMPARE", "")
-RUN_CASES = CASES if _COMPARE == "full" else (["settle_20layers"] if _COMPARE == "1" else [])
+RUN_CASES = CASES if _COMPARE == "full" else ["settle_20layers"]
 
 
 def _reference(case: str) -> dict:

@@ -89,7 +89,7 @@ def _plane_and_mesh_runs(start, velocity, steps, every, e=0.5, mu=0.5, gravity=(
 )
 def test_drop_on_flat_mesh_rebounds_as_on_plane(xy) -> None:
     h0 = 0.06  # centre height at release: 5 cm free fall
-    (tp, sim_p), (tm, sim_m) = _plane_and_mesh_runs((xy[0], xy[1], h0), (0, 0, 0), steps=14000, every=50)
+    (tp, sim_p), (tm, sim_m) = _plane_and_mesh_runs((xy[0], xy[1], h0), (0, 0, 0), steps=13000, every=50)
     # first rebound: from the first upward sample to the next downward one
     i_up = int(np.argmax(tp[:, 5] > 0))
     i_down = i_up + int(np.argmax(tp[i_up:, 5] < 0))
@@ -99,15 +99,15 @@ def test_drop_on_flat_mesh_rebounds_as_on_plane(xy) -> None:
     np.testing.assert_allclose(tm[:, 2], tp[:, 2], rtol=1e-6)
     np.testing.assert_allclose(tm[:, 5], tp[:, 5], rtol=1e-6, atol=1e-6 * np.abs(tp[:, 5]).max())
     np.testing.assert_allclose(tm[:, :2], tp[:, :2], atol=1e-9)  # no sideways kick from edges or vertices
-    # and both rebound as the EDEM/LIGGGHTS damped Hertz impact does (restitution of that ODE,
-    # 0.550 for input 0.5): e = sqrt(rebound height / drop height)
+    # and both rebound with the input restitution 0.5 (the EDEM/LIGGGHTS damped Hertz impact,
+    # checked by its ODE): e = sqrt(rebound height / drop height)
     v_in = math.sqrt(2 * G * (h0 - R))
     v_out = math.sqrt(2 * G * (apex_m - R))
     assert v_out / v_in == pytest.approx(hertz_restitution(damping_ratio(0.5)), rel=0.02)
     # the floor sensor: over the run (two bounces, in flight at both ends) its impulse minus the
     # weight's impulse equals the sphere's momentum change
     floor = sim_m.meshes[0]
-    assert len(floor.history) * sim_m.sensor_every == 14000
+    assert len(floor.history) * sim_m.sensor_every == 13000
     impulse_z = -floor.history.force[:, 2].sum() * sim_m.sensor_every * sim_m.dt
     mass = sim_m.particles.masses[0]
     assert impulse_z - mass * G * sim_m.time == pytest.approx(mass * tm[-1, 5], rel=1e-6)
@@ -155,8 +155,8 @@ def test_plate_at_constant_velocity_kicks_a_sphere_momentum_balance() -> None:
     impulse = plate.history.force.sum(axis=0) * sim.sensor_every * sim.dt
     # momentum: what the sphere gained is what the plate's sensor felt, with opposite sign
     np.testing.assert_allclose(-impulse, mass * vel, rtol=0.01, atol=1e-3 * mass * speed)
-    # infinitely massive wall: separation speed e_eff V relative to the plate (e_eff: restitution
-    # of the EDEM/LIGGGHTS damped Hertz impact, 0.718 for input 0.7)
+    # infinitely massive wall: separation speed e V relative to the plate (e = 0.7, the restitution
+    # of the EDEM/LIGGGHTS damped Hertz impact by its ODE)
     assert vel[0] == pytest.approx((1 + hertz_restitution(damping_ratio(e))) * speed, rel=0.01)
     # torque about the plate origin: lever arm (0, y0, z0) x impulse along x
     ang_impulse = plate.history.torque.sum(axis=0) * sim.sensor_every * sim.dt

@@ -35,6 +35,7 @@ from .contact import (
     ROLL_EPSD,
     hertz_mindlin,
     hertz_mindlin_row,
+    rolling_torque_cdt,
     rolling_torque_constant,
     rolling_torque_epsd,
 )
@@ -540,14 +541,16 @@ def pair_forces(
                         wrx = omg[i, 0] - omg[j, 0]
                         wry = omg[i, 1] - omg[j, 1]
                         wrz = omg[i, 2] - omg[j, 2]
-                        wn = wrx * nx + wry * ny + wrz * nz
-                        wrx -= wn * nx
-                        wry -= wn * ny
-                        wrz -= wn * nz
                         if model == ROLL_CDT:
                             i_red = ieff[i] * ieff[j] / (ieff[i] + ieff[j])
-                            rx, ry, rz = rolling_torque_constant(wrx, wry, wrz, mu_r * fe * r_star, i_red, dt)
+                            rx, ry, rz = rolling_torque_cdt(
+                                wrx, wry, wrz, nx, ny, nz, mu_r * fe * r_star, i_red, dt
+                            )
                         else:
+                            wn = wrx * nx + wry * ny + wrz * nz
+                            wrx -= wn * nx
+                            wry -= wn * ny
+                            wrz -= wn * nz
                             ii = meff[i] * ri * ri
                             jj = meff[j] * rj * rj
                             i_r = 1.4 * ii * jj / (ii + jj)
@@ -575,13 +578,13 @@ def pair_forces(
                         tjz -= rz
                     elif model == ROLL_EDEM_STANDARD:
                         rx, ry, rz = rolling_torque_constant(
-                            omg[i, 0], omg[i, 1], omg[i, 2], mu_r * fn * ai, ieff[i], dt
+                            omg[i, 0], omg[i, 1], omg[i, 2], mu_r * abs(fn) * ai, ieff[i], dt
                         )
                         tix += rx
                         tiy += ry
                         tiz += rz
                         rx, ry, rz = rolling_torque_constant(
-                            omg[j, 0], omg[j, 1], omg[j, 2], mu_r * fn * aj, ieff[j], dt
+                            omg[j, 0], omg[j, 1], omg[j, 2], mu_r * abs(fn) * aj, ieff[j], dt
                         )
                         tjx += rx
                         tjy += ry
@@ -642,9 +645,12 @@ def wall_contact(
 
     ``(px, py, pz)`` is the sphere centre, ``n`` the unit normal from the wall contact
     point to the centre, ``wv``/``ww`` the wall's velocity at the contact point and its
-    angular velocity. Returns (fx, fy, fz, tx, ty, tz) on the sphere [N, N m].
+    angular velocity. The contact point is the middle of the overlap, ``a = R_i - d/2``
+    from the centre, as for two spheres and as LIGGGHTS 3.8 takes it for walls; ``a`` is
+    the lever of the tangential force and of the EDEM-standard rolling torque (CDT takes R*).
+    Returns (fx, fy, fz, tx, ty, tz) on the sphere [N, N m].
     """
-    a = ri - overlap
+    a = ri - 0.5 * overlap
     wx = a * wix
     wy = a * wiy
     wz = a * wiz
@@ -662,18 +668,18 @@ def wall_contact(
     tz = -a * cz
     if mu_r > 0.0:
         if model == ROLL_EDEM_STANDARD:
-            rx, ry, rz = rolling_torque_constant(wix, wiy, wiz, mu_r * fn * a, i_i, dt)
+            rx, ry, rz = rolling_torque_constant(wix, wiy, wiz, mu_r * abs(fn) * a, i_i, dt)
         else:
             wrx = wix - wwx
             wry = wiy - wwy
             wrz = wiz - wwz
-            wn = wrx * nx + wry * ny + wrz * nz
-            wrx -= wn * nx
-            wry -= wn * ny
-            wrz -= wn * nz
             if model == ROLL_CDT:
-                rx, ry, rz = rolling_torque_constant(wrx, wry, wrz, mu_r * fe * ri, i_i, dt)
+                rx, ry, rz = rolling_torque_cdt(wrx, wry, wrz, nx, ny, nz, mu_r * fe * ri, i_i, dt)
             else:
+                wn = wrx * nx + wry * ny + wrz * nz
+                wrx -= wn * nx
+                wry -= wn * ny
+                wrz -= wn * nz
                 i_r = 1.4 * m_i * ri * ri
                 rx, ry, rz = rolling_torque_epsd(
                     hr, nx, ny, nz, wrx, wry, wrz, kn, fe, ri, mu_r, eta_r, i_r, dt

@@ -18,11 +18,16 @@ mu_s, mu_r             ``mu_s`` (static friction), ``mu_r`` (rolling friction)
 
 Normal force (on particle i, along the unit normal ``n`` pointing from j to i)::
 
-    F_n = 4/3 E* sqrt(R*) d^1.5 - 2 sqrt(5/6) beta sqrt(S_n m*) v_n ... clipped at >= 0
+    F_n = 4/3 E* sqrt(R*) d^1.5 - 2 sqrt(5/6) beta sqrt(S_n m*) v_n
 
-with ``v_n`` the normal relative velocity (negative while approaching). The
-tangential force acts on the accumulated tangential displacement ``xi`` (kept per
-contact, rotated into the current tangent plane every step)::
+with ``v_n`` the normal relative velocity (negative while approaching). F_n is NOT
+clipped at zero: near the end of a rebound the damping pulls slightly, exactly as in
+LIGGGHTS 3.8 with its default ``limitForce off``. That is what makes the rebound
+restitution equal the input e for the Hertz spring (a clipped force returns 0.325 /
+0.550 / 0.902 for e = 0.2 / 0.5 / 0.9); the Coulomb limit and the EDEM-standard rolling
+torque use |F_n|, as LIGGGHTS does. The tangential force acts on the accumulated
+tangential displacement ``xi`` (kept per contact, rotated into the current tangent plane
+every step)::
 
     F_t = -S_t xi - 2 sqrt(5/6) beta sqrt(S_t m*) v_t,   |F_t| <= mu_s F_n
 
@@ -74,11 +79,11 @@ __all__ = [
     "damping_ratio",
     "rayleigh_time",
     "hertz_restitution",
-    "beta_for_hertz_restitution",
     "hertz_contact_time",
     "hertz_normal_force",
     "normal_force",
     "tangential_force",
+    "rolling_torque_cdt",
     "rolling_torque_constant",
     "rolling_torque_epsd",
 ]
@@ -206,13 +211,9 @@ class Interaction:
     rolling_damping : float
         Viscous rolling damping ratio eta_r [1] of ``epsd`` (LIGGGHTS
         ``coefficientRollingViscousDamping``), >= 0; ignored by the other models.
-    damping : str
-        ``"edem"`` (default): beta = ln e / sqrt(ln^2 e + pi^2) exactly as EDEM and
-        LIGGGHTS compute it. With the Hertz spring this formula (derived for a linear
-        spring) gives a rebound restitution that is NOT e: 0.325 for e = 0.2, 0.550 for
-        0.5, 0.902 for 0.9 (see :func:`hertz_restitution`). ``"exact"`` chooses the beta
-        for which a Hertz-Mindlin impact rebounds with exactly ``restitution``
-        (material parameters calibrated in EDEM or LIGGGHTS need ``"edem"``).
+
+    The damping ratio is beta = ln e / sqrt(ln^2 e + pi^2), as EDEM and LIGGGHTS compute
+    it; with the unclipped normal force a head-on impact rebounds with exactly e.
     """
 
     restitution: float
@@ -220,7 +221,6 @@ class Interaction:
     rolling_friction: float = 0.0
     rolling_model: str = "edem_standard"
     rolling_damping: float = 0.0
-    damping: str = "edem"
     _code: int = field(default=0, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -247,17 +247,12 @@ class Interaction:
                 value=self.rolling_model,
                 allowed=f"must be one of {', '.join(ROLLING_MODELS)}",
             )
-        if self.damping not in ("edem", "exact"):
-            raise InputError(field="damping", value=self.damping, allowed="must be 'edem' or 'exact'")
         object.__setattr__(self, "restitution", e)
         object.__setattr__(self, "_code", ROLLING_MODEL_CODES[self.rolling_model])
 
     @property
     def beta(self) -> float:
-        """Damping ratio [1] (<= 0): ln e / sqrt(ln^2 e + pi^2) (``damping="edem"``), or the
-        value giving a Hertz rebound restitution of exactly e (``damping="exact"``)."""
-        if self.damping == "exact":
-            return beta_for_hertz_restitution(self.restitution)
+        """Damping ratio [1] (<= 0): ln e / sqrt(ln^2 e + pi^2)."""
         return damping_ratio(self.restitution)
 
     @property
@@ -273,19 +268,17 @@ class Interaction:
             "rolling_friction": self.rolling_friction,
             "rolling_model": self.rolling_model,
             "rolling_damping": self.rolling_damping,
-            "damping": self.damping,
         }
 
     @classmethod
     def from_dict(cls, d: dict) -> Interaction:
-        """Inverse of :meth:`to_dict`."""
+        """Inverse of :meth:`to_dict` (a ``damping`` key of older checkpoints is ignored)."""
         return cls(
             float(d["restitution"]),
             float(d["static_friction"]),
             float(d["rolling_friction"]),
             str(d["rolling_model"]),
             float(d.get("rolling_damping", 0.0)),
-            str(d.get("damping", "edem")),
         )
 
 
@@ -336,8 +329,10 @@ def hertz_restitution(beta: float) -> float:
     """Rebound restitution of a head-on Hertz impact with the EDEM/LIGGGHTS damping of ratio ``beta``.
 
     Integrates m x'' = -4/3 E* sqrt(R*) x^1.5 - 2 sqrt(5/6) |beta| sqrt(2 E* sqrt(R* x) m) x'
-    (velocity-independent, so in units with m = E* sqrt(R*) = v0 = 1) until the
-    force vanishes, and returns the rebound / impact speed ratio [1].
+    (velocity-independent, so in units with m = E* sqrt(R*) = v0 = 1) with the force
+    unclipped, as the engine has it, until the overlap x returns to zero, and returns the
+    rebound / impact speed ratio [1]. An independent check of the kernels: it equals
+    exp(beta pi / sqrt(1 - beta^2)), the input e, to the integration tolerance.
     """
     from scipy.integrate import solve_ivp
 
@@ -349,33 +344,18 @@ def hertz_restitution(beta: float) -> float:
     def rhs(_t: float, y: np.ndarray) -> list[float]:
         x, v = y
         xp = x if x > 0.0 else 0.0
-        f = (4.0 / 3.0) * xp**1.5 + c * xp**0.25 * v
-        return [v, -f if f > 0.0 else 0.0]
+        return [v, -((4.0 / 3.0) * xp**1.5 + c * xp**0.25 * v)]
 
-    def released(_t: float, y: np.ndarray) -> float:
-        xp = y[0] if y[0] > 0.0 else 0.0
-        return (4.0 / 3.0) * xp**1.5 + c * xp**0.25 * y[1] if y[0] > 0 else y[0]
+    def separated(_t: float, y: np.ndarray) -> float:
+        return y[0]
 
-    released.terminal = True  # type: ignore[attr-defined]
-    released.direction = -1  # type: ignore[attr-defined]
+    separated.terminal = True  # type: ignore[attr-defined]
+    separated.direction = -1  # type: ignore[attr-defined]
     sol = solve_ivp(
-        rhs, (0.0, 50.0), [0.0, 1.0], events=released, rtol=1e-10, atol=1e-13, first_step=1e-6, max_step=0.01
+        rhs, (0.0, 50.0), [1e-12, 1.0], events=separated, rtol=1e-10, atol=1e-14, first_step=1e-6,
+        max_step=0.01,
     )
-    # after the force vanishes the sphere flies off freely at its current speed
-    return float(-sol.y[1, -1])
-
-
-@functools.lru_cache(maxsize=256)
-def beta_for_hertz_restitution(restitution: float) -> float:
-    """The damping ratio beta (<= 0) for which a Hertz impact rebounds with ``restitution`` [1]."""
-    from scipy.optimize import brentq
-
-    e = float(restitution)
-    if not (0.0 < e <= 1.0):
-        raise InputError(field="restitution", value=restitution, allowed="must be in (0, 1]")
-    if e == 1.0:
-        return 0.0
-    return -brentq(lambda b: hertz_restitution(b) - e, 1e-9, 0.99999, xtol=1e-12)
+    return float(-sol.y_events[0][0][1])
 
 
 def rayleigh_time(radius: float, density: float, shear_modulus: float, poisson_ratio: float) -> float:
@@ -406,7 +386,7 @@ def hertz_normal_force(overlap, e_star, r_star):
 
 @njit(inline="always", cache=True)
 def normal_force(overlap, vn, e_star, r_star, m_star, beta):
-    """Normal force magnitude on i (>= 0, clipped) [N] and the elastic part k_n d_n [N].
+    """Normal force on i along n (unclipped: LIGGGHTS ``limitForce off``) [N] and its elastic part [N].
 
     ``vn`` [m/s] is the normal relative velocity (v_i - v_j).n with n from j to i;
     negative while approaching, so the damping term is repulsive then.
@@ -417,8 +397,6 @@ def normal_force(overlap, vn, e_star, r_star, m_star, beta):
     # beta <= 0: the damping coefficient -2 sqrt(5/6) beta sqrt(S_n m*) is >= 0
     gamma_n = -2.0 * _SQRT_5_6 * beta * math.sqrt(s_n * m_star)
     fn = fe - gamma_n * vn
-    if fn < 0.0:
-        fn = 0.0
     return fn, fe, fe / overlap
 
 
@@ -455,7 +433,7 @@ def tangential_force(hist, nx, ny, nz, vtx, vty, vtz, overlap, fn, g_star, r_sta
     fty = -s_t * hy
     ftz = -s_t * hz
     f_shear = s_t * math.sqrt(hx * hx + hy * hy + hz * hz)
-    f_coulomb = mu_s * fn
+    f_coulomb = mu_s * abs(fn)
     if f_shear > f_coulomb:
         # sliding: rescale the spring to the Coulomb limit, no damping
         if f_shear > 0.0:
@@ -497,6 +475,36 @@ def rolling_torque_constant(wx, wy, wz, torque_magnitude, inertia, dt):
     t = torque_magnitude if torque_magnitude < cap else cap
     s = -t / wmag
     return s * wx, s * wy, s * wz
+
+
+@njit(inline="always", cache=True)
+def rolling_torque_cdt(wx, wy, wz, nx, ny, nz, torque_magnitude, inertia, dt):
+    """CDT rolling torque on i [N m], LIGGGHTS 3.8 ``rolling_friction cdt`` exactly.
+
+    LIGGGHTS points the torque -mu_r (k_n d) R* along the whole relative spin
+    ``w`` [rad/s] and then removes the torque's normal (torsion) part, so the torque is
+    -mu_r (k_n d) R* w_t / |w| with w_t the rolling (tangential) part of ``w``: a
+    contact that also twists resists rolling less. ``n`` is the unit contact normal,
+    ``torque_magnitude`` mu_r (k_n d) R*. The sign-flip guard of
+    :func:`rolling_torque_constant` caps |torque| at ``inertia`` |w_t| / dt.
+    Returns (tx, ty, tz); the partner receives the opposite.
+    """
+    w2 = wx * wx + wy * wy + wz * wz
+    if w2 <= 0.0:
+        return 0.0, 0.0, 0.0
+    wn = wx * nx + wy * ny + wz * nz
+    tx = wx - wn * nx
+    ty = wy - wn * ny
+    tz = wz - wn * nz
+    wt = math.sqrt(tx * tx + ty * ty + tz * tz)
+    if wt <= 0.0:
+        return 0.0, 0.0, 0.0
+    t = torque_magnitude * wt / math.sqrt(w2)
+    cap = inertia * wt / dt
+    if t > cap:
+        t = cap
+    s = -t / wt
+    return s * tx, s * ty, s * tz
 
 
 @njit(inline="always", cache=True)
@@ -596,7 +604,7 @@ def hertz_mindlin(hist, nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_st
     velocity (i minus j) [m/s], ``n`` the unit normal from j to i, ``hist`` (3,) the
     tangential displacement [m], updated in place. Returns
     ``(fx, fy, fz, ftx, fty, ftz, fn, fe, kn)``: total force, its tangential part [N],
-    the clipped normal force, the elastic normal force k_n d_n [N] and k_n [N/m].
+    the normal force (unclipped), the elastic normal force k_n d_n [N] and k_n [N/m].
     """
     root = math.sqrt(r_star * overlap)
     s_n = 2.0 * e_star * root
@@ -604,8 +612,6 @@ def hertz_mindlin(hist, nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_st
     gamma_n = -2.0 * _SQRT_5_6 * beta * math.sqrt(s_n * m_star)
     vn = vrx * nx + vry * ny + vrz * nz
     fn = fe - gamma_n * vn
-    if fn < 0.0:
-        fn = 0.0
     vtx = vrx - vn * nx
     vty = vry - vn * ny
     vtz = vrz - vn * nz
@@ -632,7 +638,7 @@ def hertz_mindlin(hist, nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_st
     fty = -s_t * hy
     ftz = -s_t * hz
     f2 = ftx * ftx + fty * fty + ftz * ftz
-    fc = mu_s * fn
+    fc = mu_s * abs(fn)
     if f2 > fc * fc:
         if f2 > 0.0:
             ratio = fc / math.sqrt(f2)
@@ -667,8 +673,6 @@ def hertz_mindlin_row(
     gamma_n = -2.0 * _SQRT_5_6 * beta * math.sqrt(s_n * m_star)
     vn = vrx * nx + vry * ny + vrz * nz
     fn = fe - gamma_n * vn
-    if fn < 0.0:
-        fn = 0.0
     vtx = vrx - vn * nx
     vty = vry - vn * ny
     vtz = vrz - vn * nz
@@ -695,7 +699,7 @@ def hertz_mindlin_row(
     fty = -s_t * hy
     ftz = -s_t * hz
     f2 = ftx * ftx + fty * fty + ftz * ftz
-    fc = mu_s * fn
+    fc = mu_s * abs(fn)
     if f2 > fc * fc:
         if f2 > 0.0:
             ratio = fc / math.sqrt(f2)

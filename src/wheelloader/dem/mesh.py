@@ -1265,7 +1265,7 @@ def demo_stage(out_dir: Any, quick: bool = False) -> dict[str, Any]:
         "rebound_apex_mesh_m": apex_m,
         "rebound_relative_difference": abs(apex_m - apex_p) / apex_p,
         "restitution_input": e,
-        "restitution_expected_edem_damping": hertz_restitution(damping_ratio(e)),
+        "restitution_expected_hertz_ode": hertz_restitution(damping_ratio(e)),
         "restitution_measured_mesh": runs["mesh"]["restitution"],
         "peak_floor_force_mesh_N": runs["mesh"]["peak_force"],
         "floor_impulse_minus_weight_impulse_Ns": runs["mesh"]["impulse_minus_weight"],
