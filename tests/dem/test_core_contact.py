@@ -102,10 +102,10 @@ def test_tangential_kernel_sticks_then_slides_at_coulomb_limit():
     )
     assert math.hypot(*ft) == pytest.approx(mu * fn, rel=1e-12)
     assert s_t * hist[0] == pytest.approx(mu * fn, rel=1e-12)
-    # history rotated into a new tangent plane keeps its length and loses its normal component
+    # history in a new tangent plane: projected, its normal component removed (LIGGGHTS 3.8)
     hist[:] = (1e-6, 0.0, 1e-6)
     c.tangential_force(hist, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, d, 1e9, g_star, r_star, m_star, 0.0, mu, dt)
-    assert hist[2] == 0.0 and hist[0] == pytest.approx(math.sqrt(2) * 1e-6)
+    assert hist[2] == 0.0 and hist[0] == pytest.approx(1e-6, rel=1e-15)
 
 
 def test_rolling_torques_cap_and_guard():

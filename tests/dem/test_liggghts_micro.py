@@ -51,9 +51,8 @@ def test_impacts_follow_liggghts_step_by_step(tag: str) -> None:
     # both contacts happen: sphere 1 bounces (v_z changes sign), spheres 2 and 3 exchange momentum
     assert lig[0, 0, 5] < 0 < lig[-1, 0, 5]
     assert abs(lig[-1, 1, 3] - lig[0, 1, 3]) > 0.1
-    # positions to 1e-12 m and velocities to 1e-9 m/s (round-off; 1e-8 relative for the
-    # spins: the stored tangential displacement is rotated, not projected, into the tangent
-    # plane) over the whole run
-    np.testing.assert_allclose(ours[:, :, :3], lig[:, :, :3], rtol=0, atol=1e-12)
-    np.testing.assert_allclose(ours[:, :, 3:6], lig[:, :, 3:6], rtol=0, atol=1e-9)
-    np.testing.assert_allclose(ours[:, :, 6:], lig[:, :, 6:], rtol=0, atol=1e-8 * np.abs(lig[:, :, 6:]).max())
+    # the same arithmetic: positions to 1e-14 m, velocities to 1e-12 m/s, spins to 1e-11 rad/s
+    # (max spin ~60 rad/s) -- round-off -- over the whole run
+    np.testing.assert_allclose(ours[:, :, :3], lig[:, :, :3], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(ours[:, :, 3:6], lig[:, :, 3:6], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(ours[:, :, 6:], lig[:, :, 6:], rtol=0, atol=1e-11)

@@ -468,6 +468,16 @@ def pair_forces(
             zi = pos[i, 2]
             ri = rad[i]
             mi = mat[i]
+            # sphere i's state, loaded once per row (the compiler cannot prove that the force
+            # buffers do not alias these arrays, so it would reload them for every partner)
+            vix = vel[i, 0]
+            viy = vel[i, 1]
+            viz = vel[i, 2]
+            oix = omg[i, 0]
+            oiy = omg[i, 1]
+            oiz = omg[i, 2]
+            mei = meff[i]
+            iei = ieff[i]
             fix = 0.0
             fiy = 0.0
             fiz = 0.0
@@ -497,15 +507,15 @@ def pair_forces(
                 aj = rj - 0.5 * overlap
                 mj = mat[j]
                 r_star = ri * rj / rsum
-                m_star = meff[i] * meff[j] / (meff[i] + meff[j])
+                m_star = mei * meff[j] / (mei + meff[j])
                 beta = t_beta[mi, mj]
                 # relative velocity of the contact points (i minus j)
-                wx = ai * omg[i, 0] + aj * omg[j, 0]
-                wy = ai * omg[i, 1] + aj * omg[j, 1]
-                wz = ai * omg[i, 2] + aj * omg[j, 2]
-                vrx = vel[i, 0] - vel[j, 0] - (wy * nz - wz * ny)
-                vry = vel[i, 1] - vel[j, 1] - (wz * nx - wx * nz)
-                vrz = vel[i, 2] - vel[j, 2] - (wx * ny - wy * nx)
+                wx = ai * oix + aj * omg[j, 0]
+                wy = ai * oiy + aj * omg[j, 1]
+                wz = ai * oiz + aj * omg[j, 2]
+                vrx = vix - vel[j, 0] - (wy * nz - wz * ny)
+                vry = viy - vel[j, 1] - (wz * nx - wx * nz)
+                vrz = viz - vel[j, 2] - (wx * ny - wy * nx)
                 fx, fy, fz, ftx, fty, ftz, fn, fe, kn = hertz_mindlin_row(
                     ht,
                     k,
@@ -538,11 +548,11 @@ def pair_forces(
                 if mu_r > 0.0:
                     model = t_model[mi, mj]
                     if model == ROLL_CDT or model == ROLL_EPSD:
-                        wrx = omg[i, 0] - omg[j, 0]
-                        wry = omg[i, 1] - omg[j, 1]
-                        wrz = omg[i, 2] - omg[j, 2]
+                        wrx = oix - omg[j, 0]
+                        wry = oiy - omg[j, 1]
+                        wrz = oiz - omg[j, 2]
                         if model == ROLL_CDT:
-                            i_red = ieff[i] * ieff[j] / (ieff[i] + ieff[j])
+                            i_red = iei * ieff[j] / (iei + ieff[j])
                             rx, ry, rz = rolling_torque_cdt(
                                 wrx, wry, wrz, nx, ny, nz, mu_r * fe * r_star, i_red, dt
                             )
@@ -551,7 +561,7 @@ def pair_forces(
                             wrx -= wn * nx
                             wry -= wn * ny
                             wrz -= wn * nz
-                            ii = meff[i] * ri * ri
+                            ii = mei * ri * ri
                             jj = meff[j] * rj * rj
                             i_r = 1.4 * ii * jj / (ii + jj)
                             rx, ry, rz = rolling_torque_epsd(
@@ -578,7 +588,7 @@ def pair_forces(
                         tjz -= rz
                     elif model == ROLL_EDEM_STANDARD:
                         rx, ry, rz = rolling_torque_constant(
-                            omg[i, 0], omg[i, 1], omg[i, 2], mu_r * abs(fn) * ai, ieff[i], dt
+                            oix, oiy, oiz, mu_r * abs(fn) * ai, iei, dt
                         )
                         tix += rx
                         tiy += ry
@@ -863,16 +873,19 @@ def finish_forces(
 
 # ----------------------------------------------------------------------------- integration
 @njit(parallel=True, cache=True)
-def kick_drift_spheres(pos, vel, omg, rad, invm, invI, s_force, s_torque, gravity, dt, err, T):
+def kick_drift_spheres(pos, vel, omg, rad, invm, invI, s_force, s_torque, gravity, dt, err, ref, md, T):
     """Half kick with the last forces, then a full drift; flags non-finite or > radius moves.
 
     ``err`` (T, 2): sphere index and kind of the first offending sphere per chunk (-1 if none).
+    ``md`` (T,) receives each chunk's largest squared displacement from ``ref`` (the
+    positions at the last neighbour build) [m^2], so no separate pass is needed.
     """
     n = pos.shape[0]
     h = 0.5 * dt
     for t in prange(T):
         err[t, 0] = -1
         err[t, 1] = 0
+        m2 = 0.0
         for i in range((n * t) // T, (n * (t + 1)) // T):
             im = invm[i]
             vx = vel[i, 0] + h * (s_force[i, 0] * im + gravity[0])
@@ -893,9 +906,19 @@ def kick_drift_spheres(pos, vel, omg, rad, invm, invI, s_force, s_torque, gravit
                 if err[t, 0] < 0:
                     err[t, 0] = i
                     err[t, 1] = ERR_NONFINITE if not math.isfinite(d2) else ERR_MOVED_TOO_FAR
-            pos[i, 0] += dx
-            pos[i, 1] += dy
-            pos[i, 2] += dz
+            px = pos[i, 0] + dx
+            py = pos[i, 1] + dy
+            pz = pos[i, 2] + dz
+            pos[i, 0] = px
+            pos[i, 1] = py
+            pos[i, 2] = pz
+            ex = px - ref[i, 0]
+            ey = py - ref[i, 1]
+            ez = pz - ref[i, 2]
+            e2 = ex * ex + ey * ey + ez * ez
+            if not (e2 <= m2):
+                m2 = e2
+        md[t] = m2
 
 
 @njit(parallel=True, cache=True)
@@ -1258,7 +1281,8 @@ def run_chunk(
             check_sphere_moves(s_vel, s_rad, dt, err, T)
         else:
             kick_drift_spheres(
-                s_pos, s_vel, s_omg, s_rad, s_invm, s_invI, s_force, s_torque, gravity, dt, err, T
+                s_pos, s_vel, s_omg, s_rad, s_invm, s_invI, s_force, s_torque, gravity, dt, err, s_ref,
+                md_scratch, T,
             )
         i_bad, kind = _first_error(err, T)
         if i_bad >= 0:
@@ -1287,7 +1311,12 @@ def run_chunk(
         # neighbour list
         need = flags[F_FORCE_REBUILD] != 0
         if not need:
-            need = max_displacement2(s_pos, s_ref, T, md_scratch) > half_skin2
+            if rigid:
+                need = max_displacement2(s_pos, s_ref, T, md_scratch) > half_skin2
+            else:
+                for t in range(T):
+                    if not (md_scratch[t] <= half_skin2):
+                        need = True
         if need:
             if rigid:
                 wrap_bodies(b_pos, lo, hi, periodic)

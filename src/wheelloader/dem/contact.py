@@ -26,8 +26,8 @@ LIGGGHTS 3.8 with its default ``limitForce off``. That is what makes the rebound
 restitution equal the input e for the Hertz spring (a clipped force returns 0.325 /
 0.550 / 0.902 for e = 0.2 / 0.5 / 0.9); the Coulomb limit and the EDEM-standard rolling
 torque use |F_n|, as LIGGGHTS does. The tangential force acts on the accumulated
-tangential displacement ``xi`` (kept per contact, rotated into the current tangent plane
-every step)::
+tangential displacement ``xi`` (kept per contact; every step incremented by v_t dt and
+projected into the current tangent plane, as LIGGGHTS 3.8 does)::
 
     F_t = -S_t xi - 2 sqrt(5/6) beta sqrt(S_t m*) v_t,   |F_t| <= mu_s F_n
 
@@ -405,29 +405,18 @@ def tangential_force(hist, nx, ny, nz, vtx, vty, vtz, overlap, fn, g_star, r_sta
     """Mindlin no-slip tangential force with history, LIGGGHTS 3.8 conventions.
 
     ``hist`` (3,) is the stored tangential displacement [m] of this contact,
-    updated in place: first rotated into the current tangent plane (its normal
-    component removed, magnitude kept), then incremented by ``v_t dt``. Returns
+    updated in place: incremented by ``v_t dt``, then projected into the current
+    tangent plane (its normal component removed), as LIGGGHTS 3.8 does. Returns
     the tangential force on i ``(ftx, fty, ftz)`` [N].
     """
-    hx = hist[0]
-    hy = hist[1]
-    hz = hist[2]
-    # rotate the old displacement into the current tangent plane, keeping its length
+    # increment, then project into the current tangent plane (LIGGGHTS 3.8 order)
+    hx = hist[0] + vtx * dt
+    hy = hist[1] + vty * dt
+    hz = hist[2] + vtz * dt
     hn = hx * nx + hy * ny + hz * nz
-    if hn != 0.0:
-        old2 = hx * hx + hy * hy + hz * hz
-        hx -= hn * nx
-        hy -= hn * ny
-        hz -= hn * nz
-        new2 = hx * hx + hy * hy + hz * hz
-        if new2 > 0.0:
-            s = math.sqrt(old2 / new2)
-            hx *= s
-            hy *= s
-            hz *= s
-    hx += vtx * dt
-    hy += vty * dt
-    hz += vtz * dt
+    hx -= hn * nx
+    hy -= hn * ny
+    hz -= hn * nz
     s_t = 8.0 * g_star * math.sqrt(r_star * overlap)
     ftx = -s_t * hx
     fty = -s_t * hy
@@ -486,25 +475,20 @@ def rolling_torque_cdt(wx, wy, wz, nx, ny, nz, torque_magnitude, inertia, dt):
     -mu_r (k_n d) R* w_t / |w| with w_t the rolling (tangential) part of ``w``: a
     contact that also twists resists rolling less. ``n`` is the unit contact normal,
     ``torque_magnitude`` mu_r (k_n d) R*. The sign-flip guard of
-    :func:`rolling_torque_constant` caps |torque| at ``inertia`` |w_t| / dt.
-    Returns (tx, ty, tz); the partner receives the opposite.
+    :func:`rolling_torque_constant` caps |torque| at ``inertia`` |w_t| / dt, i.e. the
+    factor on w_t at ``inertia / dt``. Returns (tx, ty, tz); the partner receives the opposite.
     """
     w2 = wx * wx + wy * wy + wz * wz
     if w2 <= 0.0:
         return 0.0, 0.0, 0.0
     wn = wx * nx + wy * ny + wz * nz
-    tx = wx - wn * nx
-    ty = wy - wn * ny
-    tz = wz - wn * nz
-    wt = math.sqrt(tx * tx + ty * ty + tz * tz)
-    if wt <= 0.0:
-        return 0.0, 0.0, 0.0
-    t = torque_magnitude * wt / math.sqrt(w2)
-    cap = inertia * wt / dt
-    if t > cap:
-        t = cap
-    s = -t / wt
-    return s * tx, s * ty, s * tz
+    wmag = math.sqrt(w2)
+    # |torque| = magnitude |w_t| / |w| <= inertia |w_t| / dt  <=>  magnitude dt <= inertia |w|
+    if torque_magnitude * dt <= inertia * wmag:
+        s = -torque_magnitude / wmag
+    else:
+        s = -inertia / dt
+    return s * (wx - wn * nx), s * (wy - wn * ny), s * (wz - wn * nz)
 
 
 @njit(inline="always", cache=True)
@@ -615,24 +599,13 @@ def hertz_mindlin(hist, nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_st
     vtx = vrx - vn * nx
     vty = vry - vn * ny
     vtz = vrz - vn * nz
-    hx = hist[0]
-    hy = hist[1]
-    hz = hist[2]
+    hx = hist[0] + vtx * dt
+    hy = hist[1] + vty * dt
+    hz = hist[2] + vtz * dt
     hn = hx * nx + hy * ny + hz * nz
-    if hn != 0.0:
-        old2 = hx * hx + hy * hy + hz * hz
-        hx -= hn * nx
-        hy -= hn * ny
-        hz -= hn * nz
-        new2 = hx * hx + hy * hy + hz * hz
-        if new2 > 0.0:
-            s = math.sqrt(old2 / new2)
-            hx *= s
-            hy *= s
-            hz *= s
-    hx += vtx * dt
-    hy += vty * dt
-    hz += vtz * dt
+    hx -= hn * nx
+    hy -= hn * ny
+    hz -= hn * nz
     s_t = 8.0 * g_star * root
     ftx = -s_t * hx
     fty = -s_t * hy
@@ -676,24 +649,13 @@ def hertz_mindlin_row(
     vtx = vrx - vn * nx
     vty = vry - vn * ny
     vtz = vrz - vn * nz
-    hx = hist[row, 0]
-    hy = hist[row, 1]
-    hz = hist[row, 2]
+    hx = hist[row, 0] + vtx * dt
+    hy = hist[row, 1] + vty * dt
+    hz = hist[row, 2] + vtz * dt
     hn = hx * nx + hy * ny + hz * nz
-    if hn != 0.0:
-        old2 = hx * hx + hy * hy + hz * hz
-        hx -= hn * nx
-        hy -= hn * ny
-        hz -= hn * nz
-        new2 = hx * hx + hy * hy + hz * hz
-        if new2 > 0.0:
-            s = math.sqrt(old2 / new2)
-            hx *= s
-            hy *= s
-            hz *= s
-    hx += vtx * dt
-    hy += vty * dt
-    hz += vtz * dt
+    hx -= hn * nx
+    hy -= hn * ny
+    hz -= hn * nz
     s_t = 8.0 * g_star * root
     ftx = -s_t * hx
     fty = -s_t * hy

@@ -305,7 +305,7 @@ class Simulation:
     seed : int
         Seed for every random choice (insertion).
     skin : float, optional
-        Verlet skin [m]; default 0.3 x the smallest sphere diameter.
+        Verlet skin [m]; default 0.2 x the smallest sphere diameter.
     dt_fraction : float
         Fraction of the Rayleigh time used for the automatic step (EDEM: 0.2).
     sensor_every : int
@@ -1092,7 +1092,9 @@ class Simulation:
     def _skin(self) -> float:
         if self._skin_user is not None:
             return self._skin_user
-        return 0.6 * float(self._s["rad"].min())
+        # 0.2 diameters: LIGGGHTS' 2 mm on the 5 mm settle spheres; fewer list pairs than a
+        # wider skin, and a rebuild only every ~0.5 mm of motion
+        return 0.4 * float(self._s["rad"].min())
 
     def _prepare(self) -> None:
         n = self._s["uid"].shape[0]
@@ -1233,7 +1235,9 @@ class Simulation:
         b_start = self._body_start()
         mk = self._mesh_kernel_args(nsteps, dt, T)
         prev_threads = numba.get_num_threads()
-        numba.set_num_threads(T)
+        # T is the number of work chunks (it fixes the summation order, hence the results);
+        # the OS threads running them are capped at what numba has (e.g. under taskset)
+        numba.set_num_threads(min(T, numba.config.NUMBA_NUM_THREADS))
         try:
             out = K.run_chunk(
                 nsteps,
