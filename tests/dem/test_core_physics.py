@@ -193,3 +193,34 @@ def test_time_step_auto_limit_and_rejection(glass):
         sim.dt = 1.5 * tr
     sim.dt = 0.5 * tr
     assert sim.dt == 0.5 * tr
+
+
+def test_periodic_slice_on_a_mesh_floor_spanning_the_period(glass, lattice):
+    """A slice model (periodic in y) standing on a triangle-mesh floor that spans exactly one
+    period: spheres near y = 0 and y = w rest on the mesh like any other (the mesh needs no
+    periodic image because it covers the whole period), so the floor carries the weight."""
+    w = 6 * 2 * R
+    length = 0.06
+    box = dem.Box((0, 0, -0.01), (length, w, 0.3), periodic=(False, True, False))
+    sim = dem.Simulation(box, gravity=(0, 0, -G), dt=2e-5, threads=1, seed=3)
+    sim.set_interaction(glass, glass, dem.Interaction(0.5, 0.5, rolling_friction=0.1, rolling_model="cdt"))
+    sim.add_spheres(lattice((0, 0, 0), (length, w, 0.3), 2.2 * R, 300, 0.1 * R, seed=3), R, glass)
+    # floor: 4 x 3 squares split into 24 triangles over [0, length] x [0, w], the period in y
+    xs, ys = np.linspace(0, length, 5), np.linspace(0, w, 4)
+    verts = np.array([(x, y, 0.0) for y in ys for x in xs])
+    faces = []
+    for j in range(3):
+        for i in range(4):
+            a, b, c, d = j * 5 + i, j * 5 + i + 1, (j + 1) * 5 + i + 1, (j + 1) * 5 + i
+            faces += [(a, b, c), (a, c, d)]
+    floor = sim.add_mesh(verts, np.array(faces), glass, name="floor")
+    sim.add_plane((0, 0, 0), (1, 0, 0), glass, name="x0")
+    sim.add_plane((length, 0, 0), (-1, 0, 0), glass, name="x1")
+    sim.settle(0.5, ke_threshold_per_particle=1e-9)
+    assert sim.removed_count == 0
+    y = sim.particles.positions[:, 1]
+    assert np.any(y < R) and np.any(y > w - R)  # spheres sit across the periodic seam
+    weight = float(np.sum(sim.particles.masses)) * G
+    f_walls = floor.force[2] + sum(p.force[2] for p in sim.planes)
+    assert f_walls == pytest.approx(-weight, rel=0.01)
+    assert floor.force[2] < -0.8 * weight  # the mesh floor carries most of it
