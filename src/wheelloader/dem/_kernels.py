@@ -721,6 +721,7 @@ def finish_forces(
     p_hr,
     use_p_hr,
     p_flag,
+    p_near,
     t_estar,
     t_gstar,
     t_beta,
@@ -738,6 +739,9 @@ def finish_forces(
     err,
 ):
     """Reduce the thread buffers (zeroing them) and add the plane contacts.
+
+    Only the planes flagged in ``p_near[i]`` (within reach at the last neighbour build, see
+    :func:`plane_near_flags`) or in ``p_flag[i]`` (touching at the last step) are tested.
 
     ``wall_part`` (T, P, 6) receives each chunk's force and torque ON each plane
     (about its reference point), reduced by the caller in a fixed order. With ``kick``
@@ -773,7 +777,11 @@ def finish_forces(
                 tbuf[u, i, 2] = 0.0
             ri = rad[i]
             bits = p_flag[i]
-            for p in range(P):
+            near = p_near[i] | bits
+            for p in range(P if near != 0 else 0):
+                bit = np.int64(1) << p
+                if (near & bit) == 0:
+                    continue
                 nx = p_normal[p, 0]
                 ny = p_normal[p, 1]
                 nz = p_normal[p, 2]
@@ -783,7 +791,6 @@ def finish_forces(
                     + (pos[i, 2] - p_point[p, 2]) * nz
                 )
                 overlap = ri - h
-                bit = np.int64(1) << p
                 if overlap <= 0.0:
                     # contact ended (or never was): clear the history only if it was set
                     if bits & bit:
@@ -869,6 +876,30 @@ def finish_forces(
                     if err[t, 0] < 0:
                         err[t, 0] = i
                         err[t, 1] = ERR_NONFINITE
+
+
+@njit(parallel=True, cache=True)
+def plane_near_flags(pos, rad, p_point, p_normal, reach, out, T):
+    """Bit p of ``out[i]`` set when sphere i is within its radius + ``reach`` [m] of plane p.
+
+    Built with ``reach`` = the skin at every neighbour build: until the next build no
+    sphere moves more than half the skin, so a plane without the bit cannot be touched
+    (planes do not move during a run).
+    """
+    n = pos.shape[0]
+    P = p_point.shape[0]
+    for t in prange(T):
+        for i in range((n * t) // T, (n * (t + 1)) // T):
+            bits = np.int64(0)
+            for p in range(P):
+                h = (
+                    (pos[i, 0] - p_point[p, 0]) * p_normal[p, 0]
+                    + (pos[i, 1] - p_point[p, 1]) * p_normal[p, 1]
+                    + (pos[i, 2] - p_point[p, 2]) * p_normal[p, 2]
+                )
+                if h < rad[i] + reach:
+                    bits |= np.int64(1) << p
+            out[i] = bits
 
 
 # ----------------------------------------------------------------------------- integration
@@ -1251,6 +1282,9 @@ def run_chunk(
     P = p_point.shape[0]
     half_skin2 = 0.25 * skin * skin
     md_scratch = np.empty(T)
+    p_near = np.zeros(s_pos.shape[0], dtype=np.int64)
+    if P > 0:
+        plane_near_flags(s_pos, s_rad, p_point, p_normal, skin, p_near, T)
     for s in range(nsteps):
         if flags[F_SORT_PENDING] != 0 or flags[F_REMOVE_PENDING] != 0:
             return (
@@ -1367,6 +1401,8 @@ def run_chunk(
                 a_hr,
                 a_row,
             )
+            if P > 0:
+                plane_near_flags(s_pos, s_rad, p_point, p_normal, skin, p_near, T)
             flags[F_FORCE_REBUILD] = 0
             flags[F_TOTAL_REBUILDS] += 1
             flags[F_REBUILDS_SINCE_SORT] += 1
@@ -1427,6 +1463,7 @@ def run_chunk(
             p_hr,
             use_hr,
             p_flag,
+            p_near,
             t_estar,
             t_gstar,
             t_beta,
