@@ -552,9 +552,9 @@ def pair_forces(
                         wry = oiy - omg[j, 1]
                         wrz = oiz - omg[j, 2]
                         if model == ROLL_CDT:
-                            i_red = iei * ieff[j] / (iei + ieff[j])
+                            iej = ieff[j]
                             rx, ry, rz = rolling_torque_cdt(
-                                wrx, wry, wrz, nx, ny, nz, mu_r * fe * r_star, i_red, dt
+                                wrx, wry, wrz, nx, ny, nz, mu_r * fe * r_star, iei * iej, iei + iej, dt
                             )
                         else:
                             wn = wrx * nx + wry * ny + wrz * nz
@@ -684,7 +684,7 @@ def wall_contact(
             wry = wiy - wwy
             wrz = wiz - wwz
             if model == ROLL_CDT:
-                rx, ry, rz = rolling_torque_cdt(wrx, wry, wrz, nx, ny, nz, mu_r * fe * ri, i_i, dt)
+                rx, ry, rz = rolling_torque_cdt(wrx, wry, wrz, nx, ny, nz, mu_r * fe * ri, i_i, 1.0, dt)
             else:
                 wn = wrx * nx + wry * ny + wrz * nz
                 wrx -= wn * nx

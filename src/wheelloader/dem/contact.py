@@ -467,7 +467,7 @@ def rolling_torque_constant(wx, wy, wz, torque_magnitude, inertia, dt):
 
 
 @njit(inline="always", cache=True)
-def rolling_torque_cdt(wx, wy, wz, nx, ny, nz, torque_magnitude, inertia, dt):
+def rolling_torque_cdt(wx, wy, wz, nx, ny, nz, torque_magnitude, inertia_num, inertia_den, dt):
     """CDT rolling torque on i [N m], LIGGGHTS 3.8 ``rolling_friction cdt`` exactly.
 
     LIGGGHTS points the torque -mu_r (k_n d) R* along the whole relative spin
@@ -475,19 +475,21 @@ def rolling_torque_cdt(wx, wy, wz, nx, ny, nz, torque_magnitude, inertia, dt):
     -mu_r (k_n d) R* w_t / |w| with w_t the rolling (tangential) part of ``w``: a
     contact that also twists resists rolling less. ``n`` is the unit contact normal,
     ``torque_magnitude`` mu_r (k_n d) R*. The sign-flip guard of
-    :func:`rolling_torque_constant` caps |torque| at ``inertia`` |w_t| / dt, i.e. the
-    factor on w_t at ``inertia / dt``. Returns (tx, ty, tz); the partner receives the opposite.
+    :func:`rolling_torque_constant` caps |torque| at I |w_t| / dt, i.e. the factor on w_t
+    at I / dt, with the inertia I = ``inertia_num / inertia_den`` [kg m^2] (a pair's
+    reduced inertia I_i I_j / (I_i + I_j) is passed as its two parts, so the common path
+    needs no division for it). Returns (tx, ty, tz); the partner receives the opposite.
     """
     w2 = wx * wx + wy * wy + wz * wz
     if w2 <= 0.0:
         return 0.0, 0.0, 0.0
     wn = wx * nx + wy * ny + wz * nz
     wmag = math.sqrt(w2)
-    # |torque| = magnitude |w_t| / |w| <= inertia |w_t| / dt  <=>  magnitude dt <= inertia |w|
-    if torque_magnitude * dt <= inertia * wmag:
+    # |torque| = magnitude |w_t| / |w| <= I |w_t| / dt  <=>  magnitude dt <= I |w|
+    if torque_magnitude * dt * inertia_den <= inertia_num * wmag:
         s = -torque_magnitude / wmag
     else:
-        s = -inertia / dt
+        s = -inertia_num / (inertia_den * dt)
     return s * (wx - wn * nx), s * (wy - wn * ny), s * (wz - wn * nz)
 
 
