@@ -209,7 +209,7 @@ class _Evaluator:
             if res is not None:
                 row.update({t.name: res.get(t.name) for t in self.targets})
                 row["mismatch"] = _mismatch(res, self.targets)
-                for extra in ("angle_spread_deg", "runtime_s", "particles"):
+                for extra in ("angle_spread_deg", "angle_sem_deg", "runtime_s", "particles"):
                     if extra in res:
                         row[extra] = res[extra]
             else:

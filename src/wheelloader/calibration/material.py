@@ -108,6 +108,12 @@ class ReposeTestSpec(ConfigModel):
     n_sectors: int = Field(
         8, ge=3, le=64, description="azimuthal sectors of the angle fit [1], allowed [3, 64]"
     )
+    replicates: int = Field(
+        1,
+        ge=1,
+        le=100,
+        description="independent realizations (seeds) averaged per repose result [1], allowed [1, 100]",
+    )
 
 
 class BulkDensityTestSpec(ConfigModel):

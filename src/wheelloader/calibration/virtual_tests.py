@@ -45,6 +45,7 @@ from .angle import measure_repose_angle
 from .material import BulkMaterial
 
 __all__ = [
+    "replicate_seeds",
     "run_bulk_density_from_config",
     "ReposeTestResult",
     "BulkDensityResult",
@@ -110,7 +111,12 @@ class ReposeTestResult:
     ``bulk_density_kg_m3`` of the settled fill before the lift (lifted cylinder; NaN
     otherwise); ``particles`` in the final pile, ``removed`` left the domain;
     ``runtime_s`` wall time [s]; ``simulated_time_s`` [s]; ``steps``; ``settled``
-    whether the pile came to rest within ``max_time``.
+    whether the pile came to rest within ``max_time``. A result averaged over several
+    realizations (``replicates`` > 1 in :func:`run_repose_from_config`) has ``angle_deg``
+    the mean over them, ``angle_sem_deg`` its standard error [deg] (sample standard
+    deviation / sqrt(n); NaN for one run), ``replicate_angles_deg`` and ``seeds`` the
+    single runs; counts, ``runtime_s`` and ``steps`` are then totals, the rest is the
+    first run's.
     """
 
     angle_deg: float
@@ -132,6 +138,9 @@ class ReposeTestResult:
     geometry: dict = field(default_factory=dict)
     positions: np.ndarray | None = field(default=None, repr=False)
     radii: np.ndarray | None = field(default=None, repr=False)
+    angle_sem_deg: float = math.nan
+    replicate_angles_deg: list[float] = field(default_factory=list)
+    seeds: list[int] = field(default_factory=list)
 
     def as_dict(self) -> dict:
         """JSON-able summary (SI units; angles in degrees)."""
@@ -155,6 +164,9 @@ class ReposeTestResult:
                 "material",
                 "interaction",
                 "geometry",
+                "angle_sem_deg",
+                "replicate_angles_deg",
+                "seeds",
             )
         }
         return out
@@ -516,6 +528,7 @@ def repose_angle_test(
     progress: bool = True,
     vtk_dir: str | Path | None = None,
     keep_positions: bool = False,
+    pour_batches: int = 20,
 ) -> ReposeTestResult:
     """Angle of repose [deg] of ``material`` (``dem.Material``) with ``interaction`` (``dem.Interaction``).
 
@@ -524,7 +537,9 @@ def repose_angle_test(
     ``lift_speed`` [m/s]; ``aspect`` settled fill height / cylinder diameter;
     ``rest_time`` [s] the pile is left to spread after the lift (or the last pour), then
     the run continues until it is at rest (mean speed < 0.01 sqrt(g d)) or stops at
-    ``max_time`` [s] of simulated time (``settled`` says which); ``n_sectors`` of the angle fit.
+    ``max_time`` [s] of simulated time (``settled`` says which); ``n_sectors`` of the angle fit;
+    ``pour_batches`` the pour variants insert the particles in that many batches, each when
+    the previous one has fallen through the pour zone.
     Method in the module docstring; returns a :class:`ReposeTestResult`.
     """
     from .. import dem
@@ -585,6 +600,7 @@ def repose_angle_test(
             progress,
             vtk_dir,
             pedestal=method == "pedestal_pour",
+            pour_batches=pour_batches,
         )
     sim, floor_z, inserted, geometry, bulk, settled = out
     pos, rad = sim.spheres.positions, sim.spheres.radii
@@ -716,6 +732,7 @@ def _pour(
     progress,
     vtk_dir,
     pedestal: bool,
+    pour_batches: int = 20,
 ):
     """Pour in batches from a narrow zone kept 2 d above the heap top (a funnel outlet that rises
     with the heap), onto a pedestal disc (``pedestal``) or onto the plate (free heap)."""
@@ -733,7 +750,10 @@ def _pour(
         z0 = 0.0
         span = radius + 4 * d
     zone_r = max(0.12 * radius, 2.5 * d)
-    batch = max(10, math.ceil(count / 4))  # four pours: a compromise between a steady stream and run time
+    # a stream of small batches: one large batch falls as a column and collapses, spreading the heap
+    # flat (measured: 3 deg for the ore with four batches); the next batch follows when the previous
+    # one has fallen through the zone
+    batch = max(10, math.ceil(count / max(int(pour_batches), 1)))
     zone_h = max(6 * d, batch * p.volume / (p.loose_fraction * math.pi * (zone_r - p.bounding) ** 2))
 
     # highest possible heap: all the material in a 55 deg cone
@@ -760,7 +780,7 @@ def _pour(
     else:
         sim.add_plane(point=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), material=wall_material, name="plate")
     _vtk_writer(sim, vtk_dir, 0.05)
-    fall = math.sqrt(2.0 * (zone_h + 2 * d) / G) + 0.05
+    fall = math.sqrt(2.0 * (zone_h + 2 * d) / G)
     sim.run(fall, progress=progress)
     while inserted < count and sim.time < max_time:
         added = pour_batch()
@@ -785,7 +805,8 @@ def repose_simulation(params: dict) -> dict:
     ``params``: ``material`` (a :class:`BulkMaterial` as a mapping), optional factor
     overrides by name (``restitution``, ``static_friction``, ``rolling_friction``,
     ``particle_density``, ``poisson_ratio``, ``shear_modulus``), ``seed``, and optional
-    ``count``/``method``/``threads``, and ``second_method`` (e.g. ``"pedestal_pour"``) to
+    ``count``/``method``/``threads``/``replicates`` (realizations averaged, see
+    :func:`run_repose_from_config`), and ``second_method`` (e.g. ``"pedestal_pour"``) to
     run a second test too, returned as ``pedestal_angle_deg``. Returns scalars: ``repose_angle_deg``,
     ``angle_spread_deg``, ``bulk_density_kg_m3``, ``particles``, ``removed``,
     ``runtime_s``, ``simulated_time_s``, ``settled`` and the ``sector_angles_deg`` array.
@@ -802,9 +823,11 @@ def repose_simulation(params: dict) -> dict:
         count=params.get("count"),
         method=params.get("method"),
         threads=params.get("threads"),
+        replicates=params.get("replicates"),
     )
     out = {
         "repose_angle_deg": res.angle_deg,
+        "angle_sem_deg": res.angle_sem_deg,
         "angle_spread_deg": res.angle_spread_deg,
         "bulk_density_kg_m3": res.bulk_density_kg_m3,
         "particles": res.particles,
@@ -823,6 +846,7 @@ def repose_simulation(params: dict) -> dict:
             count=params.get("count"),
             method=second,
             threads=params.get("threads"),
+            replicates=params.get("replicates"),
         )
         prefix = "pedestal" if second == "pedestal_pour" else second
         out[f"{prefix}_angle_deg"] = res2.angle_deg
@@ -861,8 +885,61 @@ def run_repose_from_config(
     threads: int | None = None,
     vtk_dir: str | Path | None = None,
     keep_positions: bool = False,
+    replicates: int | None = None,
 ) -> ReposeTestResult:
-    """:func:`repose_angle_test` with everything taken from a bulk-material file."""
+    """:func:`repose_angle_test` with everything taken from a bulk-material file.
+
+    ``replicates`` (default ``cfg.repose_test.replicates``) independent realizations are
+    run with the seeds :func:`replicate_seeds` ``(seed, replicates)`` and averaged: the
+    result's ``angle_deg`` is their mean, ``angle_sem_deg`` its standard error [deg]. The
+    seed-to-seed scatter of one pile is the noise of a calibration; averaging n piles
+    divides it by sqrt(n). One replicate is the plain test with ``seed``.
+    """
+    n = int(replicates or cfg.repose_test.replicates)
+    if n < 1:
+        raise InputError(field="replicates", value=replicates, allowed=">= 1 realization")
+    runs = [
+        _repose_from_config(
+            cfg, s, progress, count, method, threads, vtk_dir if i == 0 else None, keep_positions and i == 0
+        )
+        for i, s in enumerate(replicate_seeds(seed, n))
+    ]
+    return _average_replicates(runs)
+
+
+def replicate_seeds(seed: int, replicates: int) -> list[int]:
+    """Seeds of the ``replicates`` realizations of base ``seed``: seed * n + i, i < n.
+
+    One replicate keeps ``seed`` itself; different base seeds give disjoint seed sets for
+    the same n, so "another seed" of an averaged result is another set of realizations.
+    """
+    n = int(replicates)
+    return [int(seed) * n + i for i in range(n)] if n > 1 else [int(seed)]
+
+
+def _average_replicates(runs: list[ReposeTestResult]) -> ReposeTestResult:
+    first = runs[0]
+    angles = np.array([r.angle_deg for r in runs], dtype=float)
+    n = angles.size
+    first.replicate_angles_deg = [float(a) for a in angles]
+    first.seeds = [int(r.seed) for r in runs]
+    if n == 1:
+        return first
+    first.angle_deg = float(angles.mean())
+    first.angle_sem_deg = float(angles.std(ddof=1) / math.sqrt(n))
+    first.angle_spread_deg = float(np.mean([r.angle_spread_deg for r in runs]))
+    first.pile_height_m = float(np.mean([r.pile_height_m for r in runs]))
+    bulk = [r.bulk_density_kg_m3 for r in runs if math.isfinite(r.bulk_density_kg_m3)]
+    first.bulk_density_kg_m3 = float(np.mean(bulk)) if bulk else math.nan
+    for name in ("particles", "inserted", "removed", "steps"):
+        setattr(first, name, int(sum(getattr(r, name) for r in runs)))
+    first.runtime_s = float(sum(r.runtime_s for r in runs))
+    first.simulated_time_s = float(sum(r.simulated_time_s for r in runs))
+    first.settled = all(r.settled for r in runs)
+    return first
+
+
+def _repose_from_config(cfg, seed, progress, count, method, threads, vtk_dir, keep_positions):
     objs = cfg.dem_objects()
     spec = cfg.repose_test
     return repose_angle_test(
