@@ -54,6 +54,12 @@ F_MESH_REBUILD = 7
 F_MESH_POSED = 8
 N_FLAGS = 9
 
+# extra weight of a pair in contact over a listed pair out of contact when the pair loop's
+# rows are split between threads. Timed alone a contact costs ~7x a listed pair, but on the
+# settle case (2 threads) weight 2 ran best: fall +12-19 %, settled bed -3 % (weight 6: fall
+# +10 %, bed -8 %), as the rest of a step is split by sphere count
+CONTACT_COST = 2
+
 STATUS_DONE = 0
 STATUS_ERROR = 1
 STATUS_HOUSEKEEPING = 2
@@ -201,7 +207,11 @@ def _scan_pairs(
     out_uid,
     T,
 ):
-    """Count (fill=False) or write (fill=True) the half-list partners of every sphere."""
+    """Count (fill=False) or write (fill=True) the half-list partners of every sphere.
+
+    The fill pass stores in ``counts[i]`` how many of row i's partners overlap sphere i now
+    (the contacts, which cost the pair loop several times a listed pair out of contact).
+    """
     n = pos.shape[0]
     for t in prange(T):
         for i in range((n * t) // T, (n * (t + 1)) // T):
@@ -216,6 +226,7 @@ def _scan_pairs(
             ui = uid[i]
             bi = body[i]
             cnt = 0
+            ntouch = 0
             k0 = 0
             if fill:
                 k0 = off[i]
@@ -237,14 +248,19 @@ def _scan_pairs(
                             ddy = _min_image(yi - pos[j, 1], periodic[1], length[1], inv_length[1])
                             ddz = _min_image(zi - pos[j, 2], periodic[2], length[2], inv_length[2])
                             cut = ri + rad[j]
-                            if ddx * ddx + ddy * ddy + ddz * ddz < cut * cut:
+                            dd = ddx * ddx + ddy * ddy + ddz * ddz
+                            if dd < cut * cut:
                                 if fill:
                                     out_j[k0 + cnt] = j
                                     out_uid[k0 + cnt] = uid[j]
+                                    touch = rad[i] + rad[j]
+                                    if dd < touch * touch:
+                                        ntouch += 1
                                 cnt += 1
             if not fill:
                 counts[i] = cnt
             else:
+                counts[i] = ntouch
                 # insertion sort of the row by partner uid (rows are short)
                 a = k0
                 b = k0 + cnt
@@ -412,12 +428,17 @@ def build_neighbour_list(
         row_of_uid[old_row_uid[o]] = -1
     for i in range(n):
         row_uid[i] = uid[i]
-    # balance the pair loop: thread t gets rows with about total/T pairs
+    # balance the pair loop: thread t gets rows of about 1/T of the estimated cost, a listed
+    # pair counting 1 and a pair in contact CONTACT_COST more (a falling column has its
+    # contacts in the impact zone only, so equal pair counts would leave one thread waiting)
+    weight = total + CONTACT_COST * np.sum(counts)
     bounds[0] = 0
     r = 0
+    acc = 0
     for t in range(1, T):
-        target = (total * t) // T
-        while r < n and off[r] < target:
+        target = (weight * t) // T
+        while r < n and acc < target:
+            acc += off[r + 1] - off[r] + CONTACT_COST * counts[r]
             r += 1
         bounds[t] = r
     bounds[T] = n
