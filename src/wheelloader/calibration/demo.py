@@ -42,7 +42,8 @@ def demo_stage(out_dir: Path, quick: bool = False) -> dict:
     cfg = bundled_ore()
     # a pile needs a few hundred particles to have a measurable flank; quick = smoke test only
     count = 250 if quick else 400
-    n_initial, budget, tolerance = (2, 3, 1.0) if quick else (8, 16, 0.5)
+    # 6 + 6 runs keep `make demo` well inside its 10 min on 2 cores (~25 s per run)
+    n_initial, budget, tolerance = (2, 3, 1.0) if quick else (6, 12, 0.5)
     fixed = {"material": cfg.model_dump(mode="json", exclude={"calibrated"}), "count": count}
     measured = repose_simulation({**fixed, **TRUTH, "seed": 100})["repose_angle_deg"]
     result = calibrate(
