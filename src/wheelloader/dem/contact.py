@@ -29,7 +29,7 @@ torque use |F_n|, as LIGGGHTS does. The tangential force acts on the accumulated
 tangential displacement ``xi`` (kept per contact; every step incremented by v_t dt and
 projected into the current tangent plane, as LIGGGHTS 3.8 does)::
 
-    F_t = -S_t xi - 2 sqrt(5/6) beta sqrt(S_t m*) v_t,   |F_t| <= mu_s F_n
+    F_t = -S_t xi - 2 sqrt(5/6) beta sqrt(S_t m*) v_t,   |F_t| <= mu_s |F_n|
 
 following LIGGGHTS 3.8 exactly: the tangential damping acts only while the
 contact sticks; when it slides the stored displacement is rescaled so that
