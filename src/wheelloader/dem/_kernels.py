@@ -32,9 +32,9 @@ from ._cache import invalidate_stale_kernel_cache
 from .contact import (
     ROLL_CDT,
     ROLL_EDEM_STANDARD,
-    ROLL_EPSD,
+    damping_prefactors,
     hertz_mindlin,
-    hertz_mindlin_row,
+    hertz_mindlin_law,
     rolling_torque_cdt,
     rolling_torque_constant,
     rolling_torque_epsd,
@@ -241,7 +241,8 @@ def _scan_pairs(
                         x = (ax + dx) % nc[0]
                         c = (z * nc[1] + y) * nc[0] + x
                         for kk in range(cell_start[c], cell_start[c + 1]):
-                            j = cell_items[kk]
+                            # unsigned: no negative-index wraparound in the hot loop
+                            j = np.uint64(cell_items[np.uint64(kk)])
                             if uid[j] <= ui or body[j] == bi:
                                 continue
                             ddx = _min_image(xi - pos[j, 0], periodic[0], length[0], inv_length[0])
@@ -446,7 +447,246 @@ def build_neighbour_list(
 
 
 # ----------------------------------------------------------------------------- forces
-@njit(parallel=True, cache=True, fastmath={"nsz", "arcp", "contract", "afn"})
+# The pair loop runs in blocks of up to PAIR_BLOCK contacts per thread: gather the block's
+# pairs in contact into scratch columns (scalar), compute all their forces in one
+# branch-free loop that the compiler vectorises (the Hertz-Mindlin arithmetic is most of a
+# contact's cost), then scatter the forces. PAIR_BLOCK is not a power of two so the scratch
+# columns do not fall into the same cache sets.
+PAIR_BLOCK = 136
+# gathered columns: d (3), r_i, r_j, v_i - v_j (3), w_i (3), w_j (3), m_i, m_j, I_i, I_j,
+# tangential history (3), E*, G*, mu_s, c_n, ratio_t, mu_r (CDT pairs only)
+PAIR_IN = 27
+# results: force on i (3), torque on i (3), torque on j (3), new history (3), F_n, F_e, k_n
+PAIR_OUT = 15
+_FASTMATH = {"nsz", "arcp", "contract", "afn"}
+
+
+@njit(inline="always", cache=True)
+def _col(c, f):
+    """Index of entry c (uint64) of scratch column f: unsigned, so no negative-index wraparound."""
+    return c + np.uint64(f * PAIR_BLOCK)
+
+
+@njit(cache=True)
+def pair_scratch(T):
+    """Per-thread scratch of :func:`pair_forces`: gathered inputs, results, (i, j, slot)."""
+    return (
+        np.zeros((T, PAIR_IN * PAIR_BLOCK)),
+        np.zeros((T, PAIR_OUT * PAIR_BLOCK)),
+        np.zeros((T, 3 * PAIR_BLOCK), dtype=np.uint64),
+    )
+
+
+@njit(cache=True)
+def pair_tables(t_estar, t_gstar, t_beta, t_mur, t_model):
+    """Per-material-pair factors of :func:`pair_forces`: c_n, ratio_t, CDT mu_r, other rolling."""
+    c_n, ratio_t = damping_prefactors(t_beta, t_estar, t_gstar)
+    mu_cdt = np.where(t_model == ROLL_CDT, t_mur, 0.0)
+    other = (t_model != ROLL_CDT) & (t_mur > 0.0)
+    return np.ascontiguousarray(c_n), np.ascontiguousarray(ratio_t), mu_cdt, other, other.any()
+
+
+@njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
+def _contact_block(X, Y, nct, dt):
+    """Hertz-Mindlin force and CDT rolling torque of ``nct`` gathered contacts (vectorised).
+
+    Columns of ``X``/``Y`` are ``PAIR_BLOCK`` apart (layout in PAIR_IN / PAIR_OUT). The
+    indices are unsigned so that no negative-index wraparound is generated.
+    """
+    for c0 in range(nct):
+        c = np.uint64(c0)
+        dx = X[c]
+        dy = X[_col(c, 1)]
+        dz = X[_col(c, 2)]
+        ri = X[_col(c, 3)]
+        rj = X[_col(c, 4)]
+        oix = X[_col(c, 8)]
+        oiy = X[_col(c, 9)]
+        oiz = X[_col(c, 10)]
+        ojx = X[_col(c, 11)]
+        ojy = X[_col(c, 12)]
+        ojz = X[_col(c, 13)]
+        mei = X[_col(c, 14)]
+        mej = X[_col(c, 15)]
+        iei = X[_col(c, 16)]
+        iej = X[_col(c, 17)]
+        rsum = ri + rj
+        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+        inv = 1.0 / dist
+        nx = dx * inv
+        ny = dy * inv
+        nz = dz * inv
+        overlap = rsum - dist
+        ai = ri - 0.5 * overlap
+        aj = rj - 0.5 * overlap
+        r_star = ri * rj / rsum
+        # relative velocity of the contact points (i minus j)
+        wx = ai * oix + aj * ojx
+        wy = ai * oiy + aj * ojy
+        wz = ai * oiz + aj * ojz
+        vrx = X[_col(c, 5)] - (wy * nz - wz * ny)
+        vry = X[_col(c, 6)] - (wz * nx - wx * nz)
+        vrz = X[_col(c, 7)] - (wx * ny - wy * nx)
+        fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz = hertz_mindlin_law(
+            nx, ny, nz, vrx, vry, vrz, overlap,
+            X[_col(c, 21)], X[_col(c, 22)], r_star, mei * mej / (mei + mej),
+            X[_col(c, 24)], X[_col(c, 25)], X[_col(c, 23)],
+            X[_col(c, 18)], X[_col(c, 19)], X[_col(c, 20)], dt,
+        )
+        # torque of the tangential force: (-a n) x F_t on i, (-a_j n) x F_t on j
+        cx = ny * ftz - nz * fty
+        cy = nz * ftx - nx * ftz
+        cz = nx * fty - ny * ftx
+        # CDT rolling torque (mu_r is 0 for pairs of other models: zero torque)
+        rx, ry, rz = rolling_torque_cdt(
+            oix - ojx, oiy - ojy, oiz - ojz, nx, ny, nz, X[_col(c, 26)] * fe * r_star,
+            iei * iej, iei + iej, dt,
+        )
+        Y[c] = fx
+        Y[_col(c, 1)] = fy
+        Y[_col(c, 2)] = fz
+        Y[_col(c, 3)] = rx - ai * cx
+        Y[_col(c, 4)] = ry - ai * cy
+        Y[_col(c, 5)] = rz - ai * cz
+        Y[_col(c, 6)] = -rx - aj * cx
+        Y[_col(c, 7)] = -ry - aj * cy
+        Y[_col(c, 8)] = -rz - aj * cz
+        Y[_col(c, 9)] = hx
+        Y[_col(c, 10)] = hy
+        Y[_col(c, 11)] = hz
+        Y[_col(c, 12)] = fn
+        Y[_col(c, 13)] = fe
+        Y[_col(c, 14)] = kn
+
+
+@njit(fastmath=_FASTMATH, cache=True)
+def _gather_block(
+    pos, vel, omg, rad, mat, meff, ieff, off, nb_j, ht, periodic, length, inv_length,
+    t_estar, t_gstar, t_mus, t_cn, t_gt, t_mucdt, X, I, i, k, row_stop,
+):
+    """Gather up to PAIR_BLOCK pairs in contact from row i, slot k on; reset the others' history.
+
+    Returns ``(count, i, k)``: the contacts gathered and where the next block starts.
+    """
+    px = periodic[0]
+    py = periodic[1]
+    pz = periodic[2]
+    lx = length[0]
+    ly = length[1]
+    lz = length[2]
+    ilx = inv_length[0]
+    ily = inv_length[1]
+    ilz = inv_length[2]
+    nct = 0
+    while i < row_stop and nct < PAIR_BLOCK:
+        iu = np.uint64(i)
+        row_end = off[iu + np.uint64(1)]
+        xi = pos[iu, 0]
+        yi = pos[iu, 1]
+        zi = pos[iu, 2]
+        ri = rad[iu]
+        mi = np.uint64(mat[iu])
+        while k < row_end and nct < PAIR_BLOCK:
+            ku = np.uint64(k)
+            j = np.uint64(nb_j[ku])
+            dx = _min_image(xi - pos[j, 0], px, lx, ilx)
+            dy = _min_image(yi - pos[j, 1], py, ly, ily)
+            dz = _min_image(zi - pos[j, 2], pz, lz, ilz)
+            rj = rad[j]
+            rsum = ri + rj
+            if dx * dx + dy * dy + dz * dz < rsum * rsum:
+                c = np.uint64(nct)
+                mj = np.uint64(mat[j])
+                X[c] = dx
+                X[_col(c, 1)] = dy
+                X[_col(c, 2)] = dz
+                X[_col(c, 3)] = ri
+                X[_col(c, 4)] = rj
+                X[_col(c, 5)] = vel[iu, 0] - vel[j, 0]
+                X[_col(c, 6)] = vel[iu, 1] - vel[j, 1]
+                X[_col(c, 7)] = vel[iu, 2] - vel[j, 2]
+                X[_col(c, 8)] = omg[iu, 0]
+                X[_col(c, 9)] = omg[iu, 1]
+                X[_col(c, 10)] = omg[iu, 2]
+                X[_col(c, 11)] = omg[j, 0]
+                X[_col(c, 12)] = omg[j, 1]
+                X[_col(c, 13)] = omg[j, 2]
+                X[_col(c, 14)] = meff[iu]
+                X[_col(c, 15)] = meff[j]
+                X[_col(c, 16)] = ieff[iu]
+                X[_col(c, 17)] = ieff[j]
+                X[_col(c, 18)] = ht[ku, 0]
+                X[_col(c, 19)] = ht[ku, 1]
+                X[_col(c, 20)] = ht[ku, 2]
+                X[_col(c, 21)] = t_estar[mi, mj]
+                X[_col(c, 22)] = t_gstar[mi, mj]
+                X[_col(c, 23)] = t_mus[mi, mj]
+                X[_col(c, 24)] = t_cn[mi, mj]
+                X[_col(c, 25)] = t_gt[mi, mj]
+                X[_col(c, 26)] = t_mucdt[mi, mj]
+                I[c] = iu
+                I[_col(c, 1)] = j
+                I[_col(c, 2)] = ku
+                nct += 1
+            else:
+                # not touching (any more): the pair starts afresh when it touches again
+                ht[ku, 0] = 0.0
+                ht[ku, 1] = 0.0
+                ht[ku, 2] = 0.0
+            k += 1
+        if k >= row_end:
+            i += 1
+    return nct, i, k
+
+
+@njit(cache=True)
+def _other_rolling(X, Y, c, i, j, k, hr, model, mu_r, eta_r, dt):
+    """EDEM-standard or epsd rolling torque of gathered contact ``c`` on (i, j) [N m]."""
+    dx = X[c]
+    dy = X[_col(c, 1)]
+    dz = X[_col(c, 2)]
+    ri = X[_col(c, 3)]
+    rj = X[_col(c, 4)]
+    dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+    nx = dx / dist
+    ny = dy / dist
+    nz = dz / dist
+    overlap = ri + rj - dist
+    oix = X[_col(c, 8)]
+    oiy = X[_col(c, 9)]
+    oiz = X[_col(c, 10)]
+    ojx = X[_col(c, 11)]
+    ojy = X[_col(c, 12)]
+    ojz = X[_col(c, 13)]
+    mei = X[_col(c, 14)]
+    mej = X[_col(c, 15)]
+    fn = Y[_col(c, 12)]
+    if model == ROLL_EDEM_STANDARD:
+        # each sphere's own spin and lever arm (EDEM "standard rolling friction")
+        tix, tiy, tiz = rolling_torque_constant(
+            oix, oiy, oiz, mu_r * abs(fn) * (ri - 0.5 * overlap), X[_col(c, 16)], dt
+        )
+        tjx, tjy, tjz = rolling_torque_constant(
+            ojx, ojy, ojz, mu_r * abs(fn) * (rj - 0.5 * overlap), X[_col(c, 17)], dt
+        )
+        return tix, tiy, tiz, tjx, tjy, tjz
+    wrx = oix - ojx
+    wry = oiy - ojy
+    wrz = oiz - ojz
+    wn = wrx * nx + wry * ny + wrz * nz
+    wrx -= wn * nx
+    wry -= wn * ny
+    wrz -= wn * nz
+    ii = mei * ri * ri
+    jj = mej * rj * rj
+    rx, ry, rz = rolling_torque_epsd(
+        hr[k], nx, ny, nz, wrx, wry, wrz, Y[_col(c, 14)], Y[_col(c, 13)], ri * rj / (ri + rj), mu_r,
+        eta_r, 1.4 * ii * jj / (ii + jj), dt,
+    )
+    return rx, ry, rz, -rx, -ry, -rz
+
+
+@njit(parallel=True, cache=True)
 def pair_forces(
     pos,
     vel,
@@ -464,177 +704,88 @@ def pair_forces(
     inv_length,
     t_estar,
     t_gstar,
-    t_beta,
     t_mus,
     t_mur,
     t_etar,
     t_model,
+    t_cn,
+    t_gt,
+    t_mucdt,
+    t_other,
+    any_other,
     dt,
     fbuf,
     tbuf,
     bounds,
     T,
+    xs,
+    ys,
+    idx,
 ):
     """Sphere-sphere Hertz-Mindlin contacts over the half list into per-thread buffers.
 
     Buffers ``fbuf``/``tbuf`` (T, n, 3) must be zero on entry (``finish_forces`` zeroes them).
-    A pair that is no longer overlapping has its history reset.
+    A pair that is no longer overlapping has its history reset. ``t_cn``... ``any_other``
+    come from :func:`pair_tables`, ``xs, ys, idx`` from :func:`pair_scratch`. Thread t
+    walks rows ``bounds[t]`` .. ``bounds[t+1]`` in blocks (see PAIR_BLOCK).
     """
     for t in prange(T):
         fb = fbuf[t]
         tb = tbuf[t]
-        for i in range(bounds[t], bounds[t + 1]):
-            xi = pos[i, 0]
-            yi = pos[i, 1]
-            zi = pos[i, 2]
-            ri = rad[i]
-            mi = mat[i]
-            # sphere i's state, loaded once per row (the compiler cannot prove that the force
-            # buffers do not alias these arrays, so it would reload them for every partner)
-            vix = vel[i, 0]
-            viy = vel[i, 1]
-            viz = vel[i, 2]
-            oix = omg[i, 0]
-            oiy = omg[i, 1]
-            oiz = omg[i, 2]
-            mei = meff[i]
-            iei = ieff[i]
-            fix = 0.0
-            fiy = 0.0
-            fiz = 0.0
-            tix = 0.0
-            tiy = 0.0
-            tiz = 0.0
-            for k in range(off[i], off[i + 1]):
-                j = nb_j[k]
-                dx = _min_image(xi - pos[j, 0], periodic[0], length[0], inv_length[0])
-                dy = _min_image(yi - pos[j, 1], periodic[1], length[1], inv_length[1])
-                dz = _min_image(zi - pos[j, 2], periodic[2], length[2], inv_length[2])
-                rj = rad[j]
-                rsum = ri + rj
-                d2 = dx * dx + dy * dy + dz * dz
-                if d2 >= rsum * rsum:
-                    ht[k, 0] = 0.0
-                    ht[k, 1] = 0.0
-                    ht[k, 2] = 0.0
-                    continue
-                dist = math.sqrt(d2)
-                inv = 1.0 / dist
-                nx = dx * inv
-                ny = dy * inv
-                nz = dz * inv
-                overlap = rsum - dist
-                ai = ri - 0.5 * overlap
-                aj = rj - 0.5 * overlap
-                mj = mat[j]
-                r_star = ri * rj / rsum
-                m_star = mei * meff[j] / (mei + meff[j])
-                beta = t_beta[mi, mj]
-                # relative velocity of the contact points (i minus j)
-                wx = ai * oix + aj * omg[j, 0]
-                wy = ai * oiy + aj * omg[j, 1]
-                wz = ai * oiz + aj * omg[j, 2]
-                vrx = vix - vel[j, 0] - (wy * nz - wz * ny)
-                vry = viy - vel[j, 1] - (wz * nx - wx * nz)
-                vrz = viz - vel[j, 2] - (wx * ny - wy * nx)
-                fx, fy, fz, ftx, fty, ftz, fn, fe, kn = hertz_mindlin_row(
-                    ht,
-                    k,
-                    nx,
-                    ny,
-                    nz,
-                    vrx,
-                    vry,
-                    vrz,
-                    overlap,
-                    t_estar[mi, mj],
-                    t_gstar[mi, mj],
-                    r_star,
-                    m_star,
-                    beta,
-                    t_mus[mi, mj],
-                    dt,
-                )
-                # torque of the tangential force: (-a n) x F_t on i, (-a_j n) x F_t on j
-                cx = ny * ftz - nz * fty
-                cy = nz * ftx - nx * ftz
-                cz = nx * fty - ny * ftx
-                tjx = -aj * cx
-                tjy = -aj * cy
-                tjz = -aj * cz
-                tix -= ai * cx
-                tiy -= ai * cy
-                tiz -= ai * cz
-                mu_r = t_mur[mi, mj]
-                if mu_r > 0.0:
-                    model = t_model[mi, mj]
-                    if model == ROLL_CDT or model == ROLL_EPSD:
-                        wrx = oix - omg[j, 0]
-                        wry = oiy - omg[j, 1]
-                        wrz = oiz - omg[j, 2]
-                        if model == ROLL_CDT:
-                            iej = ieff[j]
-                            rx, ry, rz = rolling_torque_cdt(
-                                wrx, wry, wrz, nx, ny, nz, mu_r * fe * r_star, iei * iej, iei + iej, dt
-                            )
-                        else:
-                            wn = wrx * nx + wry * ny + wrz * nz
-                            wrx -= wn * nx
-                            wry -= wn * ny
-                            wrz -= wn * nz
-                            ii = mei * ri * ri
-                            jj = meff[j] * rj * rj
-                            i_r = 1.4 * ii * jj / (ii + jj)
-                            rx, ry, rz = rolling_torque_epsd(
-                                hr[k],
-                                nx,
-                                ny,
-                                nz,
-                                wrx,
-                                wry,
-                                wrz,
-                                kn,
-                                fe,
-                                r_star,
-                                mu_r,
-                                t_etar[mi, mj],
-                                i_r,
-                                dt,
-                            )
-                        tix += rx
-                        tiy += ry
-                        tiz += rz
-                        tjx -= rx
-                        tjy -= ry
-                        tjz -= rz
-                    elif model == ROLL_EDEM_STANDARD:
-                        rx, ry, rz = rolling_torque_constant(
-                            oix, oiy, oiz, mu_r * abs(fn) * ai, iei, dt
+        X = xs[t]
+        Y = ys[t]
+        I = idx[t]
+        row_stop = bounds[t + 1]
+        i = bounds[t]
+        k = off[i]
+        while i < row_stop:
+            nct, i, k = _gather_block(
+                pos, vel, omg, rad, mat, meff, ieff, off, nb_j, ht, periodic, length, inv_length,
+                t_estar, t_gstar, t_mus, t_cn, t_gt, t_mucdt, X, I, i, k, row_stop,
+            )
+            _contact_block(X, Y, nct, dt)
+            for c0 in range(nct):
+                c = np.uint64(c0)
+                ii = I[c]
+                j = I[_col(c, 1)]
+                kk = I[_col(c, 2)]
+                fx = Y[c]
+                fy = Y[_col(c, 1)]
+                fz = Y[_col(c, 2)]
+                tix = Y[_col(c, 3)]
+                tiy = Y[_col(c, 4)]
+                tiz = Y[_col(c, 5)]
+                tjx = Y[_col(c, 6)]
+                tjy = Y[_col(c, 7)]
+                tjz = Y[_col(c, 8)]
+                ht[kk, 0] = Y[_col(c, 9)]
+                ht[kk, 1] = Y[_col(c, 10)]
+                ht[kk, 2] = Y[_col(c, 11)]
+                if any_other:
+                    mi = mat[ii]
+                    mj = mat[j]
+                    if t_other[mi, mj]:
+                        rix, riy, riz, rjx, rjy, rjz = _other_rolling(
+                            X, Y, c, ii, j, kk, hr, t_model[mi, mj], t_mur[mi, mj], t_etar[mi, mj], dt
                         )
-                        tix += rx
-                        tiy += ry
-                        tiz += rz
-                        rx, ry, rz = rolling_torque_constant(
-                            omg[j, 0], omg[j, 1], omg[j, 2], mu_r * abs(fn) * aj, ieff[j], dt
-                        )
-                        tjx += rx
-                        tjy += ry
-                        tjz += rz
-                fix += fx
-                fiy += fy
-                fiz += fz
+                        tix += rix
+                        tiy += riy
+                        tiz += riz
+                        tjx += rjx
+                        tjy += rjy
+                        tjz += rjz
+                fb[ii, 0] += fx
+                fb[ii, 1] += fy
+                fb[ii, 2] += fz
                 fb[j, 0] -= fx
                 fb[j, 1] -= fy
                 fb[j, 2] -= fz
+                tb[ii, 0] += tix
+                tb[ii, 1] += tiy
+                tb[ii, 2] += tiz
                 tb[j, 0] += tjx
                 tb[j, 1] += tjy
                 tb[j, 2] += tjz
-            fb[i, 0] += fix
-            fb[i, 1] += fiy
-            fb[i, 2] += fiz
-            tb[i, 0] += tix
-            tb[i, 1] += tiy
-            tb[i, 2] += tiz
 
 
 @njit(cache=True)
@@ -776,14 +927,17 @@ def finish_forces(
         for p in range(P):
             for c in range(6):
                 wall_part[t, p, c] = 0.0
-        for i in range((n * t) // T, (n * (t + 1)) // T):
+        for i0 in range((n * t) // T, (n * (t + 1)) // T):
+            # unsigned indices: no negative-index wraparound in the hot loop
+            i = np.uint64(i0)
             fx = 0.0
             fy = 0.0
             fz = 0.0
             tx = 0.0
             ty = 0.0
             tz = 0.0
-            for u in range(T):
+            for u0 in range(T):
+                u = np.uint64(u0)
                 fx += fbuf[u, i, 0]
                 fy += fbuf[u, i, 1]
                 fz += fbuf[u, i, 2]
@@ -895,7 +1049,7 @@ def finish_forces(
                 omg[i, 2] += half_dt * tz * ii
                 if not math.isfinite(vel[i, 0] + vel[i, 1] + vel[i, 2] + omg[i, 0] + omg[i, 1] + omg[i, 2]):
                     if err[t, 0] < 0:
-                        err[t, 0] = i
+                        err[t, 0] = i0
                         err[t, 1] = ERR_NONFINITE
 
 
@@ -938,7 +1092,8 @@ def kick_drift_spheres(pos, vel, omg, rad, invm, invI, s_force, s_torque, gravit
         err[t, 0] = -1
         err[t, 1] = 0
         m2 = 0.0
-        for i in range((n * t) // T, (n * (t + 1)) // T):
+        for i0 in range((n * t) // T, (n * (t + 1)) // T):
+            i = np.uint64(i0)
             im = invm[i]
             vx = vel[i, 0] + h * (s_force[i, 0] * im + gravity[0])
             vy = vel[i, 1] + h * (s_force[i, 1] * im + gravity[1])
@@ -956,7 +1111,7 @@ def kick_drift_spheres(pos, vel, omg, rad, invm, invI, s_force, s_torque, gravit
             d2 = dx * dx + dy * dy + dz * dz
             if not (d2 <= rad[i] * rad[i]):
                 if err[t, 0] < 0:
-                    err[t, 0] = i
+                    err[t, 0] = i0
                     err[t, 1] = ERR_NONFINITE if not math.isfinite(d2) else ERR_MOVED_TOO_FAR
             px = pos[i, 0] + dx
             py = pos[i, 1] + dy
@@ -1304,6 +1459,8 @@ def run_chunk(
     half_skin2 = 0.25 * skin * skin
     md_scratch = np.empty(T)
     p_near = np.zeros(s_pos.shape[0], dtype=np.int64)
+    t_cn, t_gt, t_mucdt, t_other, any_other = pair_tables(t_estar, t_gstar, t_beta, t_mur, t_model)
+    pair_in, pair_out, pair_idx = pair_scratch(T)
     if P > 0:
         plane_near_flags(s_pos, s_rad, p_point, p_normal, skin, p_near, T)
     for s in range(nsteps):
@@ -1450,16 +1607,23 @@ def run_chunk(
             inv_length,
             t_estar,
             t_gstar,
-            t_beta,
             t_mus,
             t_mur,
             t_etar,
             t_model,
+            t_cn,
+            t_gt,
+            t_mucdt,
+            t_other,
+            any_other,
             dt,
             fbuf,
             tbuf,
             bounds,
             T,
+            pair_in,
+            pair_out,
+            pair_idx,
         )
         kick_fused = (not rigid) and mesh_mat.shape[0] == 0
         for t in range(T):

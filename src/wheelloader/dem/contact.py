@@ -477,19 +477,14 @@ def rolling_torque_cdt(wx, wy, wz, nx, ny, nz, torque_magnitude, inertia_num, in
     ``torque_magnitude`` mu_r (k_n d) R*. The sign-flip guard of
     :func:`rolling_torque_constant` caps |torque| at I |w_t| / dt, i.e. the factor on w_t
     at I / dt, with the inertia I = ``inertia_num / inertia_den`` [kg m^2] (a pair's
-    reduced inertia I_i I_j / (I_i + I_j) is passed as its two parts, so the common path
-    needs no division for it). Returns (tx, ty, tz); the partner receives the opposite.
+    reduced inertia I_i I_j / (I_i + I_j) is passed as its two parts). Branch-free, so the
+    pair kernel's contact loop vectorises. Returns (tx, ty, tz); the partner receives the
+    opposite.
     """
-    w2 = wx * wx + wy * wy + wz * wz
-    if w2 <= 0.0:
-        return 0.0, 0.0, 0.0
     wn = wx * nx + wy * ny + wz * nz
-    wmag = math.sqrt(w2)
-    # |torque| = magnitude |w_t| / |w| <= I |w_t| / dt  <=>  magnitude dt <= I |w|
-    if torque_magnitude * dt * inertia_den <= inertia_num * wmag:
-        s = -torque_magnitude / wmag
-    else:
-        s = -inertia_num / (inertia_den * dt)
+    wmag = math.sqrt(wx * wx + wy * wy + wz * wz)
+    # |torque| = magnitude |w_t| / |w|, capped at I |w_t| / dt; branch-free (w = 0 gives 0)
+    s = -min(torque_magnitude / max(wmag, 1e-300), inertia_num / (inertia_den * dt))
     return s * (wx - wn * nx), s * (wy - wn * ny), s * (wz - wn * nz)
 
 
@@ -581,79 +576,49 @@ def interaction_table(
 
 
 @njit(inline="always", cache=True)
-def hertz_mindlin(hist, nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_star, m_star, beta, mu_s, dt):
-    """Normal plus tangential Hertz-Mindlin force on i in one pass (the time-step kernel's form).
+def damping_prefactors(beta, e_star, g_star):
+    """Material-pair factors of the Hertz-Mindlin damping coefficients.
 
-    Same law as :func:`normal_force` followed by :func:`tangential_force`, sharing the
-    square root sqrt(R* d); the Coulomb
-    test compares squares (no root while sticking). ``vr`` is the contact-point relative
-    velocity (i minus j) [m/s], ``n`` the unit normal from j to i, ``hist`` (3,) the
-    tangential displacement [m], updated in place. Returns
-    ``(fx, fy, fz, ftx, fty, ftz, fn, fe, kn)``: total force, its tangential part [N],
-    the normal force (unclipped), the elastic normal force k_n d_n [N] and k_n [N/m].
+    The normal damping coefficient -2 sqrt(5/6) beta sqrt(S_n m*) with
+    S_n = 2 E* sqrt(R* d) equals ``c_n`` sqrt(sqrt(R* d) m*), with
+    ``c_n`` = -2 sqrt(5/6) beta sqrt(2 E*) [N s m^-1.25 kg^-0.5];
+    the tangential one (S_t = 8 G* sqrt(R* d)) is the normal one times
+    ``ratio_t`` = sqrt(4 G* / E*) [1]. ``beta`` [1], ``e_star``/``g_star`` [Pa].
+    Returns ``(c_n, ratio_t)``; works on scalars and numpy arrays.
     """
-    root = math.sqrt(r_star * overlap)
-    s_n = 2.0 * e_star * root
-    fe = (2.0 / 3.0) * s_n * overlap
-    gamma_n = -2.0 * _SQRT_5_6 * beta * math.sqrt(s_n * m_star)
-    vn = vrx * nx + vry * ny + vrz * nz
-    fn = fe - gamma_n * vn
-    vtx = vrx - vn * nx
-    vty = vry - vn * ny
-    vtz = vrz - vn * nz
-    hx = hist[0] + vtx * dt
-    hy = hist[1] + vty * dt
-    hz = hist[2] + vtz * dt
-    hn = hx * nx + hy * ny + hz * nz
-    hx -= hn * nx
-    hy -= hn * ny
-    hz -= hn * nz
-    s_t = 8.0 * g_star * root
-    ftx = -s_t * hx
-    fty = -s_t * hy
-    ftz = -s_t * hz
-    f2 = ftx * ftx + fty * fty + ftz * ftz
-    fc = mu_s * abs(fn)
-    if f2 > fc * fc:
-        if f2 > 0.0:
-            ratio = fc / math.sqrt(f2)
-            ftx *= ratio
-            fty *= ratio
-            ftz *= ratio
-            hx = -ftx / s_t
-            hy = -fty / s_t
-            hz = -ftz / s_t
-    else:
-        gamma_t = -2.0 * _SQRT_5_6 * beta * math.sqrt(s_t * m_star)
-        ftx -= gamma_t * vtx
-        fty -= gamma_t * vty
-        ftz -= gamma_t * vtz
-    hist[0] = hx
-    hist[1] = hy
-    hist[2] = hz
-    return fn * nx + ftx, fn * ny + fty, fn * nz + ftz, ftx, fty, ftz, fn, fe, (2.0 / 3.0) * s_n
+    return -2.0 * _SQRT_5_6 * beta * np.sqrt(2.0 * e_star), np.sqrt(4.0 * g_star / e_star)
 
 
 @njit(inline="always", cache=True)
-def hertz_mindlin_row(
-    hist, row, nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_star, m_star, beta, mu_s, dt
+def hertz_mindlin_law(
+    nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_star, m_star, c_n, ratio_t, mu_s, hx, hy, hz, dt
 ):
-    """:func:`hertz_mindlin` on row ``row`` of a (k, 3) history array ``hist``.
+    """Normal plus tangential Hertz-Mindlin force on i, without branches (the kernels' form).
 
-    No array view is created, so the hot loop does no reference counting.
+    Same law as :func:`normal_force` followed by :func:`tangential_force`: one root
+    sqrt(R* d) gives S_n = 2 E* sqrt(R* d) and S_t = 8 G* sqrt(R* d), one more the damping
+    (``c_n``, ``ratio_t`` from :func:`damping_prefactors`). The stored tangential
+    displacement ``h`` [m] is incremented by v_t dt and projected onto the tangent plane;
+    when |F_t| exceeds mu_s |F_n| the force is scaled back to the Coulomb limit (no
+    damping) and ``h`` with it. Branch-free, so a loop over contacts vectorises.
+    ``vr`` is the contact-point relative velocity (i minus j) [m/s], ``n`` the unit normal
+    from j to i, ``overlap`` d [m]. Returns ``(fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx,
+    hy, hz)``: total force on i and its tangential part [N], the normal force (unclipped,
+    as LIGGGHTS 3.8), the elastic normal force k_n d [N], k_n = S_n 2/3 [N/m], the new
+    tangential displacement [m].
     """
     root = math.sqrt(r_star * overlap)
     s_n = 2.0 * e_star * root
     fe = (2.0 / 3.0) * s_n * overlap
-    gamma_n = -2.0 * _SQRT_5_6 * beta * math.sqrt(s_n * m_star)
+    gamma_n = c_n * math.sqrt(root * m_star)
     vn = vrx * nx + vry * ny + vrz * nz
     fn = fe - gamma_n * vn
     vtx = vrx - vn * nx
     vty = vry - vn * ny
     vtz = vrz - vn * nz
-    hx = hist[row, 0] + vtx * dt
-    hy = hist[row, 1] + vty * dt
-    hz = hist[row, 2] + vtz * dt
+    hx = hx + vtx * dt
+    hy = hy + vty * dt
+    hz = hz + vtz * dt
     hn = hx * nx + hy * ny + hz * nz
     hx -= hn * nx
     hy -= hn * ny
@@ -664,21 +629,34 @@ def hertz_mindlin_row(
     ftz = -s_t * hz
     f2 = ftx * ftx + fty * fty + ftz * ftz
     fc = mu_s * abs(fn)
-    if f2 > fc * fc:
-        if f2 > 0.0:
-            ratio = fc / math.sqrt(f2)
-            ftx *= ratio
-            fty *= ratio
-            ftz *= ratio
-            hx = -ftx / s_t
-            hy = -fty / s_t
-            hz = -ftz / s_t
-    else:
-        gamma_t = -2.0 * _SQRT_5_6 * beta * math.sqrt(s_t * m_star)
-        ftx -= gamma_t * vtx
-        fty -= gamma_t * vty
-        ftz -= gamma_t * vtz
-    hist[row, 0] = hx
-    hist[row, 1] = hy
-    hist[row, 2] = hz
-    return fn * nx + ftx, fn * ny + fty, fn * nz + ftz, ftx, fty, ftz, fn, fe, (2.0 / 3.0) * s_n
+    sliding = f2 > fc * fc
+    # sliding: scale the spring force (and the displacement) to the Coulomb limit, no damping
+    ratio = fc / math.sqrt(f2) if sliding else 1.0
+    gamma_t = 0.0 if sliding else gamma_n * ratio_t
+    ftx = ftx * ratio - gamma_t * vtx
+    fty = fty * ratio - gamma_t * vty
+    ftz = ftz * ratio - gamma_t * vtz
+    hx *= ratio
+    hy *= ratio
+    hz *= ratio
+    return (
+        fn * nx + ftx, fn * ny + fty, fn * nz + ftz, ftx, fty, ftz, fn, fe, (2.0 / 3.0) * s_n, hx, hy, hz
+    )
+
+
+@njit(inline="always", cache=True)
+def hertz_mindlin(hist, nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_star, m_star, beta, mu_s, dt):
+    """:func:`hertz_mindlin_law` with the tangential displacement in ``hist`` (3,) [m], updated in place.
+
+    For single contacts (walls, meshes); ``beta`` [1] is the damping ratio of the
+    restitution. Returns ``(fx, fy, fz, ftx, fty, ftz, fn, fe, kn)`` as the law does.
+    """
+    c_n, ratio_t = damping_prefactors(beta, e_star, g_star)
+    fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz = hertz_mindlin_law(
+        nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_star, m_star, c_n, ratio_t, mu_s,
+        hist[0], hist[1], hist[2], dt,
+    )
+    hist[0] = hx
+    hist[1] = hy
+    hist[2] = hz
+    return fx, fy, fz, ftx, fty, ftz, fn, fe, kn
