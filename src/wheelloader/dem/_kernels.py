@@ -186,6 +186,16 @@ def _neighbour_range(c, nc, per):
     return a, b - a + 1
 
 
+@njit(inline="always", cache=True)
+def _wrap_cell(c, nc):
+    """Cell coordinate c in -1 .. nc wrapped into 0 .. nc-1 (periodic axes)."""
+    if c < 0:
+        return c + nc
+    if c >= nc:
+        return c - nc
+    return c
+
+
 @njit(parallel=True, cache=True)
 def _scan_pairs(
     fill,
@@ -213,6 +223,15 @@ def _scan_pairs(
     (the contacts, which cost the pair loop several times a listed pair out of contact).
     """
     n = pos.shape[0]
+    px = periodic[0]
+    py = periodic[1]
+    pz = periodic[2]
+    lx = length[0]
+    ly = length[1]
+    lz = length[2]
+    ilx = inv_length[0]
+    ily = inv_length[1]
+    ilz = inv_length[2]
     for t in prange(T):
         for i in range((n * t) // T, (n * (t + 1)) // T):
             ci = cell_of[i]
@@ -225,39 +244,63 @@ def _scan_pairs(
             ri = rad[i] + skin
             ui = uid[i]
             bi = body[i]
+            r_touch = rad[i]
             cnt = 0
             ntouch = 0
             k0 = 0
+            k_end = 0
             if fill:
                 k0 = off[i]
+                k_end = off[i + 1]
             az, nz_ = _neighbour_range(cz, nc[2], periodic[2])
             ay, ny_ = _neighbour_range(cy, nc[1], periodic[1])
             ax, nx_ = _neighbour_range(cx, nc[0], periodic[0])
+            # neighbour cells wrapped by compare-and-add (an integer modulo per cell was most
+            # of the scan's time); the x-neighbours of a row of cells are consecutive cells, so
+            # their items form one range (two where a periodic x axis wraps)
+            x_lo = ax
+            x_hi = ax + nx_ - 1
+            split = x_lo < 0 or x_hi >= nc[0]
             for dz in range(nz_):
-                z = (az + dz) % nc[2]
+                z = _wrap_cell(az + dz, nc[2])
                 for dy in range(ny_):
-                    y = (ay + dy) % nc[1]
-                    for dx in range(nx_):
-                        x = (ax + dx) % nc[0]
-                        c = (z * nc[1] + y) * nc[0] + x
-                        for kk in range(cell_start[c], cell_start[c + 1]):
-                            # unsigned: no negative-index wraparound in the hot loop
+                    y = _wrap_cell(ay + dy, nc[1])
+                    row = (z * nc[1] + y) * nc[0]
+                    for part in range(2 if split else 1):
+                        if not split:
+                            k_a = cell_start[row + x_lo]
+                            k_b = cell_start[row + x_hi + 1]
+                        elif part == 0:
+                            # the cells inside the axis
+                            k_a = cell_start[row + max(x_lo, 0)]
+                            k_b = cell_start[row + min(x_hi, nc[0] - 1) + 1]
+                        elif x_lo < 0:
+                            k_a = cell_start[row + nc[0] - 1]
+                            k_b = cell_start[row + nc[0]]
+                        else:
+                            k_a = cell_start[row]
+                            k_b = cell_start[row + 1]
+                        for kk in range(k_a, k_b):
+                            # unsigned indices (no negative-index wraparound) and no branch on
+                            # the pair tests, which are unpredictable
                             j = np.uint64(cell_items[np.uint64(kk)])
-                            if uid[j] <= ui or body[j] == bi:
-                                continue
-                            ddx = _min_image(xi - pos[j, 0], periodic[0], length[0], inv_length[0])
-                            ddy = _min_image(yi - pos[j, 1], periodic[1], length[1], inv_length[1])
-                            ddz = _min_image(zi - pos[j, 2], periodic[2], length[2], inv_length[2])
-                            cut = ri + rad[j]
+                            ddx = _min_image(xi - pos[j, 0], px, lx, ilx)
+                            ddy = _min_image(yi - pos[j, 1], py, ly, ily)
+                            ddz = _min_image(zi - pos[j, 2], pz, lz, ilz)
+                            rj = rad[j]
+                            cut = ri + rj
                             dd = ddx * ddx + ddy * ddy + ddz * ddz
-                            if dd < cut * cut:
-                                if fill:
+                            uj = uid[j]
+                            listed = (uj > ui) & (body[j] != bi) & (dd < cut * cut)
+                            if fill:
+                                # the row has exactly as many slots as listed partners (count
+                                # pass), so a slot past its end is never needed
+                                if k0 + cnt < k_end:
                                     out_j[k0 + cnt] = j
-                                    out_uid[k0 + cnt] = uid[j]
-                                    touch = rad[i] + rad[j]
-                                    if dd < touch * touch:
-                                        ntouch += 1
-                                cnt += 1
+                                    out_uid[k0 + cnt] = uj
+                                touch = r_touch + rj
+                                ntouch += listed & (dd < touch * touch)
+                            cnt += listed
             if not fill:
                 counts[i] = cnt
             else:
