@@ -33,7 +33,6 @@ from .contact import (
     ROLL_CDT,
     ROLL_EDEM_STANDARD,
     damping_prefactors,
-    hertz_mindlin,
     hertz_mindlin_law,
     rolling_torque_cdt,
     rolling_torque_constant,
@@ -833,8 +832,10 @@ def pair_forces(
 
 @njit(cache=True)
 def wall_contact(
-    hist,
-    hr,
+    ht3,
+    hr3,
+    ha,
+    hb,
     px,
     py,
     pz,
@@ -859,7 +860,8 @@ def wall_contact(
     i_i,
     e_star,
     g_star,
-    beta,
+    c_n,
+    ratio_t,
     mu_s,
     mu_r,
     eta_r,
@@ -868,11 +870,16 @@ def wall_contact(
 ):
     """Force and torque on a sphere touching a wall (R* = R_i, m* = m_i).
 
+    The contact's tangential history is ``ht3[ha, hb]`` (3,) [m] and its epsd rolling torque
+    ``hr3[ha, hb]`` [N m], both updated in place (indices, not views: a view per contact
+    costs reference counting in the plane loop).
+
     ``(px, py, pz)`` is the sphere centre, ``n`` the unit normal from the wall contact
     point to the centre, ``wv``/``ww`` the wall's velocity at the contact point and its
     angular velocity. The contact point is the middle of the overlap, ``a = R_i - d/2``
     from the centre, as for two spheres and as LIGGGHTS 3.8 takes it for walls; ``a`` is
     the lever of the tangential force and of the EDEM-standard rolling torque (CDT takes R*).
+    ``c_n``, ``ratio_t``: damping factors of the material pair (:func:`pair_tables`).
     Returns (fx, fy, fz, tx, ty, tz) on the sphere [N, N m].
     """
     a = ri - 0.5 * overlap
@@ -882,9 +889,13 @@ def wall_contact(
     vrx = vix - wvx - (wy * nz - wz * ny)
     vry = viy - wvy - (wz * nx - wx * nz)
     vrz = viz - wvz - (wx * ny - wy * nx)
-    fx, fy, fz, ftx, fty, ftz, fn, fe, kn = hertz_mindlin(
-        hist, nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, ri, m_i, beta, mu_s, dt
+    fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz = hertz_mindlin_law(
+        nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, ri, m_i, c_n, ratio_t, mu_s,
+        ht3[ha, hb, 0], ht3[ha, hb, 1], ht3[ha, hb, 2], dt,
     )
+    ht3[ha, hb, 0] = hx
+    ht3[ha, hb, 1] = hy
+    ht3[ha, hb, 2] = hz
     cx = ny * ftz - nz * fty
     cy = nz * ftx - nx * ftz
     cz = nx * fty - ny * ftx
@@ -907,7 +918,7 @@ def wall_contact(
                 wrz -= wn * nz
                 i_r = 1.4 * m_i * ri * ri
                 rx, ry, rz = rolling_torque_epsd(
-                    hr, nx, ny, nz, wrx, wry, wrz, kn, fe, ri, mu_r, eta_r, i_r, dt
+                    hr3[ha, hb], nx, ny, nz, wrx, wry, wrz, kn, fe, ri, mu_r, eta_r, i_r, dt
                 )
         tx += rx
         ty += ry
@@ -939,7 +950,8 @@ def finish_forces(
     p_near,
     t_estar,
     t_gstar,
-    t_beta,
+    t_cn,
+    t_gt,
     t_mus,
     t_mur,
     t_etar,
@@ -1025,8 +1037,10 @@ def finish_forces(
                 mi = mat[i]
                 mw = p_mat[p]
                 cfx, cfy, cfz, ctx, cty, ctz = wall_contact(
-                    p_ht[p, i],
-                    p_hr[p, i],
+                    p_ht,
+                    p_hr,
+                    p,
+                    i,
                     pos[i, 0],
                     pos[i, 1],
                     pos[i, 2],
@@ -1051,7 +1065,8 @@ def finish_forces(
                     ieff[i],
                     t_estar[mi, mw],
                     t_gstar[mi, mw],
-                    t_beta[mi, mw],
+                    t_cn[mi, mw],
+                    t_gt[mi, mw],
                     t_mus[mi, mw],
                     t_mur[mi, mw],
                     t_etar[mi, mw],
@@ -1694,7 +1709,8 @@ def run_chunk(
             p_near,
             t_estar,
             t_gstar,
-            t_beta,
+            t_cn,
+            t_gt,
             t_mus,
             t_mur,
             t_etar,
@@ -1747,7 +1763,8 @@ def run_chunk(
                 mc_hr,
                 t_estar,
                 t_gstar,
-                t_beta,
+                t_cn,
+                t_gt,
                 t_mus,
                 t_mur,
                 t_etar,

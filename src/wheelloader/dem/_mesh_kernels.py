@@ -79,7 +79,8 @@ def mesh_forces(
     mc_hr,
     t_estar,
     t_gstar,
-    t_beta,
+    t_cn,
+    t_gt,
     t_mus,
     t_mur,
     t_etar,
@@ -161,8 +162,10 @@ def mesh_forces(
                 wvy = mesh_vel[w, 1] + wwz * rx - wwx * rz
                 wvz = mesh_vel[w, 2] + wwx * ry - wwy * rx
                 fx, fy, fz, tx, ty, tz = wall_contact(
-                    sc_ht[t, j],
-                    sc_hr[t, j],
+                    sc_ht,
+                    sc_hr,
+                    t,
+                    j,
                     pos[i, 0],
                     pos[i, 1],
                     pos[i, 2],
@@ -187,7 +190,8 @@ def mesh_forces(
                     ieff[i],
                     t_estar[mi, mw],
                     t_gstar[mi, mw],
-                    t_beta[mi, mw],
+                    t_cn[mi, mw],
+                    t_gt[mi, mw],
                     t_mus[mi, mw],
                     t_mur[mi, mw],
                     t_etar[mi, mw],
