@@ -95,7 +95,9 @@ class WallSpec(SolidProperties, ContactCoefficients):
 class ReposeTestSpec(ConfigModel):
     """Angle-of-repose test settings (sizes scale with the particle size)."""
 
-    method: Literal["lifted_cylinder", "pedestal_pour", "funnel_pour"] = "lifted_cylinder"
+    method: Literal[
+        "lifted_cylinder", "pedestal_pour", "funnel_pour", "slice_pedestal_drain", "slice_pedestal_pour"
+    ] = "lifted_cylinder"
     count: int = Field(600, ge=50, le=200000, description="number of particles [1], allowed [50, 200000]")
     lift_speed_m_s: float = quantity(0.05, unit="m/s", gt=0, le=10, description="cylinder lift speed")
     aspect: float = quantity(
@@ -107,6 +109,13 @@ class ReposeTestSpec(ConfigModel):
     max_time_s: float = quantity(6.0, unit="s", gt=0, le=600, description="simulated time limit of one test")
     n_sectors: int = Field(
         8, ge=3, le=64, description="azimuthal sectors of the angle fit [1], allowed [3, 64]"
+    )
+    slice_length_diameters: float = quantity(
+        12.0,
+        unit="1",
+        ge=6,
+        le=200,
+        description="period along the ridge of the slice methods / particle equivalent diameter",
     )
     replicates: int = Field(
         1,

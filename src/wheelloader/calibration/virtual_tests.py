@@ -25,6 +25,37 @@ Angle of repose (:func:`repose_angle_test`)
     :func:`~wheelloader.calibration.angle.measure_repose_angle` (sectors around the
     known axis; plateau and toe excluded).
 
+Angle of repose in a periodic slice (low seed scatter, for calibration)
+    The domain is periodic along y with period ``L = slice_length_diameters * d``; a raised
+    strip (a triangle mesh spanning the period) of width ``2 b`` stands 4 d above the domain
+    floor, with a rim one diameter high along each edge (it pins the toe layer; on a bare
+    edge the spheres roll off one by one and the ridge erodes for seconds). Material that
+    leaves the strip falls out of the domain and is removed.
+    ``slice_pedestal_pour``: ``count`` particles are poured in ``pour_batches`` batches from
+    a line source (width 2 max(2 d, 0.2 b), the full period long) kept 2 d above the crest;
+    b is set so the poured bulk volume is ``SLICE_POUR_EXCESS`` = 3.5 times that of a 35 deg
+    ridge on the strip, so the retained ridge is limited by the friction, not by the supply
+    (about 58 % of the soft spheres stay).
+    ``slice_pedestal_drain``: a block of ``count`` particles (height 0.35 x width) settles on
+    the strip between two frictionless retaining walls, which are then pulled outward at
+    1 m/s; the excess drains off both edges.
+    Both run ``rest_time`` [s] after the pour/release, then until rest (mean speed < 0.01
+    sqrt(g d)) or ``max_time`` [s] of simulated time: the soft test spheres still creep at
+    4 s (the ridge keeps shedding spheres over the rims), so a calibration fixes
+    ``max_time`` and compares states at the same time. Measurement
+    (:func:`~wheelloader.calibration.angle.measure_ridge_angle`): the free surface is
+    traced by a probe sphere; per 2 d long y-segment and per flank a Theil-Sen line through
+    the surface between 15 % and 85 % of the ridge height and above the toe layer (one
+    diameter) gives a flank angle (mean ``geometry["flank_angle_deg"]``, spread
+    ``angle_spread_deg`` over the fits). The reported ``angle_deg`` is the **fixed-base
+    angle** atan(A / b^2) [deg], A [m^2] the cross-section under the sphere tops averaged
+    along y: the angle of the triangular ridge of the same cross-section on the same base.
+    It is an integral over the whole ridge and scattered 0.42 deg between seeds (3000
+    poured soft spheres, L = 6 d) against 1.8 deg for the mean flank fit of the same runs
+    (docs/validation-calibration.md, section 5.1). The ridge of spheres on a rimmed fixed
+    base is a dome, not a triangle, so the fixed-base angle (57 deg there) lies well above
+    the flank angle (38 deg): compare it only with a fixed-base measurement made the same way.
+
 Both tests return a result object with the figures and the run metadata (material,
 interaction, seed, particle count, removed particles, simulated time, steps, wall time),
 show a progress bar (``progress``) and can write VTK frames (``vtk_dir``).
@@ -59,8 +90,17 @@ __all__ = [
 
 G = 9.81
 
-#: repose-test variants: lifted cylinder (default), pour onto a pedestal disc, free heap poured on the plate
-REPOSE_METHODS = ("lifted_cylinder", "pedestal_pour", "funnel_pour")
+#: repose-test variants: lifted cylinder (default), pour onto a pedestal disc, free heap poured on the
+#: plate, and the low-noise slice: a block drained off a fixed-base strip, periodic along the ridge
+REPOSE_METHODS = (
+    "lifted_cylinder",
+    "pedestal_pour",
+    "funnel_pour",
+    "slice_pedestal_drain",
+    "slice_pedestal_pour",
+)
+#: the slice variants (periodic along a ridge, angle by :func:`~.angle.measure_ridge_angle`)
+SLICE_METHODS = ("slice_pedestal_drain", "slice_pedestal_pour")
 
 
 # ----------------------------------------------------------------------------- meshes
@@ -290,19 +330,20 @@ def _mean_speed(sim) -> float:
 def _run_until_rest(sim, max_time: float, v_rest: float, progress: bool, chunk: float = 0.05) -> bool:
     """Run in chunks until the mean particle speed < ``v_rest`` [m/s] or ``max_time`` [s] passes."""
     t_end = sim.time + max_time
-    while sim.time < t_end - 1e-12:
-        sim.run(min(chunk, t_end - sim.time), progress=progress)
+    # sim.run rounds to whole steps: a remainder under half a step would run no step, forever
+    while sim.time < t_end - 0.5 * sim.dt:
+        sim.run(max(min(chunk, t_end - sim.time), sim.dt), progress=progress)
         if _mean_speed(sim) < v_rest:
             return True
     return False
 
 
-def _new_sim(domain_lo, domain_hi, seed: int, threads: int | None):
+def _new_sim(domain_lo, domain_hi, seed: int, threads: int | None, periodic=(False, False, False)):
     from .. import dem
 
     kwargs = {} if threads is None else {"threads": int(threads)}
     return dem.Simulation(
-        domain=dem.Box(lo=tuple(domain_lo), hi=tuple(domain_hi)),
+        domain=dem.Box(lo=tuple(domain_lo), hi=tuple(domain_hi), periodic=tuple(periodic)),
         gravity=(0.0, 0.0, -G),
         dt=None,
         seed=int(seed),
@@ -529,6 +570,7 @@ def repose_angle_test(
     vtk_dir: str | Path | None = None,
     keep_positions: bool = False,
     pour_batches: int = 20,
+    slice_length_diameters: float = 12.0,
 ) -> ReposeTestResult:
     """Angle of repose [deg] of ``material`` (``dem.Material``) with ``interaction`` (``dem.Interaction``).
 
@@ -539,7 +581,9 @@ def repose_angle_test(
     the run continues until it is at rest (mean speed < 0.01 sqrt(g d)) or stops at
     ``max_time`` [s] of simulated time (``settled`` says which); ``n_sectors`` of the angle fit;
     ``pour_batches`` the pour variants insert the particles in that many batches, each when
-    the previous one has fallen through the pour zone.
+    the previous one has fallen through the pour zone; ``slice_length_diameters`` the
+    period of ``"slice_pedestal_drain"`` along the ridge, in particle diameters (>= 6; the
+    angle is then fitted in one y-segment per 2 diameters, ``n_sectors`` is not used).
     Method in the module docstring; returns a :class:`ReposeTestResult`.
     """
     from .. import dem
@@ -548,8 +592,20 @@ def repose_angle_test(
         raise InputError(field="method", value=method, allowed=f"one of {', '.join(REPOSE_METHODS)}")
     if int(count) < 50:
         raise InputError(field="count", value=count, allowed=">= 50 particles (a pile needs a flank)")
+    if method in SLICE_METHODS and int(count) < SLICE_MIN_COUNT:
+        raise InputError(
+            field="count",
+            value=count,
+            allowed=f">= {SLICE_MIN_COUNT} particles for {method} (a ridge needs a flank)",
+        )
     if not lift_speed > 0:
         raise InputError(field="lift_speed", value=lift_speed, allowed="must be > 0 m/s")
+    if not (math.isfinite(slice_length_diameters) and slice_length_diameters >= 6):
+        raise InputError(
+            field="slice_length_diameters",
+            value=slice_length_diameters,
+            allowed=">= 6 particle diameters (at least three 2-diameter segments along the ridge)",
+        )
     wall_material = wall_material or dem.Material(
         "steel", density=7850.0, poisson_ratio=0.3, shear_modulus=7e10
     )
@@ -581,6 +637,45 @@ def repose_angle_test(
             progress,
             vtk_dir,
         )
+    elif method == "slice_pedestal_drain":
+        out = _slice_pedestal_drain(
+            dem,
+            material,
+            interaction,
+            wall_material,
+            p,
+            int(count),
+            bulk_volume,
+            slice_length_diameters,
+            rest_time,
+            max_time,
+            v_rest,
+            seed,
+            threads,
+            rng,
+            progress,
+            vtk_dir,
+        )
+    elif method == "slice_pedestal_pour":
+        out = _slice_pedestal_pour(
+            dem,
+            material,
+            interaction,
+            wall_material,
+            p,
+            int(count),
+            bulk_volume,
+            slice_length_diameters,
+            rest_time,
+            max_time,
+            v_rest,
+            seed,
+            threads,
+            rng,
+            progress,
+            vtk_dir,
+            pour_batches,
+        )
     else:
         out = _pour(
             dem,
@@ -604,6 +699,9 @@ def repose_angle_test(
         )
     sim, floor_z, inserted, geometry, bulk, settled = out
     pos, rad = sim.spheres.positions, sim.spheres.radii
+    if method in SLICE_METHODS:
+        return _ridge_result(sim, floor_z, inserted, geometry, settled, p, start, seed, material,
+                             interaction, keep_positions, method)
     # the pile: what rests above the plate/pedestal and below the lifted cylinder's rim (a particle
     # wedged in the raised cylinder is not part of the pile)
     on_floor = (pos[:, 2] > floor_z - 1e-9) & (pos[:, 2] < geometry.get("pile_top_limit_m", np.inf))
@@ -798,6 +896,285 @@ def _pour(
     return sim, z0, inserted, geometry, math.nan, settled
 
 
+#: settled fill height / pedestal width of the slice drain: the block stands higher than a ridge of
+#: up to atan(2 x 0.45) = 42 deg, so the ridge has its apex (steeper material leaves a plateau)
+SLICE_FILL_ASPECT = 0.35
+#: height of the rims along the strip edges, in particle diameters (one pinned layer)
+SLICE_RIM_DIAMETERS = 1.0
+#: the slice pour pours this many times the bulk volume of a 35 deg ridge on its strip. With 2.0
+#: the soft spheres kept 85-88 % of the poured mass and the fixed-base angle (52-54 deg) sat at the
+#: supply limit (54.5 deg), measuring the supply instead of the friction
+SLICE_POUR_EXCESS = 3.5
+#: fewest particles of a slice drain: a pedestal narrower than ~12 diameters leaves a ridge too
+#: low (a few layers) for a flank fit
+SLICE_MIN_COUNT = 300
+
+
+def _slab_mesh(x0: float, x1: float, y0: float, y1: float, z: float, cell: float):
+    """Horizontal rectangle [x0, x1] x [y0, y1] at height z [m] as a grid of triangles of about ``cell``."""
+    nx = max(1, math.ceil((x1 - x0) / cell))
+    ny = max(1, math.ceil((y1 - y0) / cell))
+    xs, ys = np.linspace(x0, x1, nx + 1), np.linspace(y0, y1, ny + 1)
+    verts = np.array([(x, y, z) for y in ys for x in xs])
+    faces = []
+    for j in range(ny):
+        for i in range(nx):
+            a, b = j * (nx + 1) + i, j * (nx + 1) + i + 1
+            c, d = b + nx + 1, a + nx + 1
+            faces += [(a, b, c), (a, c, d)]
+    return verts, np.array(faces, dtype=np.int64)
+
+
+def _wall_mesh(x: float, y0: float, y1: float, z0: float, z1: float, cell: float):
+    """Vertical rectangle x = const, [y0, y1] x [z0, z1] [m] as a grid of triangles of about ``cell``."""
+    verts, faces = _slab_mesh(z0, z1, y0, y1, 0.0, cell)
+    return np.column_stack([np.full(len(verts), x), verts[:, 1], verts[:, 0]]), faces
+
+
+def _slice_pedestal_drain(
+    dem,
+    material,
+    interaction,
+    wall_material,
+    p,
+    count,
+    bulk_volume,
+    slice_length_diameters,
+    rest_time,
+    max_time,
+    v_rest,
+    seed,
+    threads,
+    rng,
+    progress,
+    vtk_dir,
+):
+    """Fill a block on a raised strip between two retaining walls, pull the walls away, let the
+    excess drain off both edges of the strip; periodic along the strip (y)."""
+    from ..dem.insertion import BoxRegion
+
+    d = p.d_eq
+    length = slice_length_diameters * d
+    # bulk volume = width x fill height x length with fill height = aspect x width
+    width = math.sqrt(bulk_volume / (SLICE_FILL_ASPECT * length))
+    half = 0.5 * width
+    fill_height = SLICE_FILL_ASPECT * width
+    loose_height = fill_height * 0.58 / p.loose_fraction + 2 * d
+    z0 = 4 * d  # the strip stands above the domain floor: what drains off falls out and is removed
+    gap = 8 * d  # the walls move this far out, clear of the material falling past the edges
+    wall_top = z0 + loose_height + 2 * d
+    sim = _new_sim(
+        (-half - gap - 2 * d, 0.0, 0.0),
+        (half + gap + 2 * d, length, wall_top + 2 * d),
+        seed,
+        threads,
+        periodic=(False, True, False),
+    )
+    sim.set_interaction(material, material, interaction)
+    sim.set_interaction(material, wall_material, interaction)
+    # the retaining walls are frictionless: their release must not drag the block's faces
+    retainer = dem.Material("retainer", density=7850.0, poisson_ratio=0.3, shear_modulus=7e10)
+    sim.set_interaction(
+        material,
+        retainer,
+        dem.Interaction(
+            restitution=interaction.restitution,
+            static_friction=0.0,
+            rolling_friction=0.0,
+            rolling_model=interaction.rolling_model,
+        ),
+    )
+    region = BoxRegion((-half, 0.0, z0), (half, length, z0 + loose_height))
+    inserted = _insert(sim, p, region, count, material, rng)
+    # walls after the first particles (the engine sizes the wall history then); the strip spans the
+    # period exactly, so it needs no periodic image
+    _strip_with_rims(sim, wall_material, half, length, z0, d)
+    t_fall = math.sqrt(2.0 * loose_height / G)
+    t_release = t_fall + 0.25
+    release_speed = 1.0  # m/s, quick next to the drain (~sqrt(g h) ~ 0.3 m/s)
+    ts = t_release + np.linspace(0.0, gap / release_speed, 11)
+    for sign, name in ((-1.0, "wall_left"), (1.0, "wall_right")):
+        wv, wf = _wall_mesh(sign * half, 0.0, length, z0 - d, wall_top, 4 * d)
+        xs = sign * (ts - t_release) * release_speed
+        motion = dem.PrescribedMotion(
+            ts,
+            np.column_stack([xs, np.zeros_like(xs), np.zeros_like(xs)]),
+            np.tile([1.0, 0.0, 0.0, 0.0], (ts.size, 1)),
+        )
+        sim.add_mesh(wv, wf, retainer, name=name, motion=motion)
+    _vtk_writer(sim, vtk_dir, 0.05)
+    sim.run(t_release, progress=progress)
+    pos, rad = sim.spheres.positions, sim.spheres.radii
+    settled_fill = float(np.median(_column_tops(pos, rad, d)))
+    sim.run(gap / release_speed, progress=progress)
+    sim.run(rest_time, progress=progress)
+    settled = _run_until_rest(sim, max(max_time - sim.time, 0.05), v_rest, progress)
+    geometry = {
+        "pedestal_width_m": width,
+        "slice_length_m": length,
+        "base_height_m": z0,
+        "fill_height_m": settled_fill - z0,
+        "particle_diameter_m": d,
+        "release_speed_m_s": release_speed,
+    }
+    return sim, z0, inserted, geometry, math.nan, settled
+
+
+def _strip_with_rims(sim, wall_material, half: float, length: float, z0: float, d: float) -> None:
+    """The raised strip [-half, half] x [0, length] at z0 (spans the period exactly, so it needs no
+    periodic image) and a rim of ``SLICE_RIM_DIAMETERS`` d along each edge."""
+    verts, faces = _slab_mesh(-half, half, 0.0, length, z0, 4 * d)
+    sim.add_mesh(verts, faces, wall_material, name="pedestal")
+    # the rim pins the toe layer: on a bare edge the spheres roll off one by one and the ridge
+    # erodes for seconds
+    for sign in (-1.0, 1.0):
+        rv, rf = _wall_mesh(sign * half, 0.0, length, z0 - d, z0 + SLICE_RIM_DIAMETERS * d, 4 * d)
+        sim.add_mesh(rv, rf, wall_material, name=f"rim_{'left' if sign < 0 else 'right'}")
+
+
+def _slice_pedestal_pour(
+    dem,
+    material,
+    interaction,
+    wall_material,
+    p,
+    count,
+    bulk_volume,
+    slice_length_diameters,
+    rest_time,
+    max_time,
+    v_rest,
+    seed,
+    threads,
+    rng,
+    progress,
+    vtk_dir,
+    pour_batches,
+):
+    """Pour in batches from a line source along the strip's axis, kept 2 d above the crest, onto a
+    raised strip with rims; the excess spills over the rims and leaves the domain; periodic in y."""
+    from ..dem.insertion import BoxRegion
+
+    d = p.d_eq
+    length = slice_length_diameters * d
+    # strip half-width b: the poured bulk volume is SLICE_POUR_EXCESS x a 35 deg ridge on it
+    # (b^2 tan 35 x length): a ridge of up to atan(3.5 tan 35) = 68 deg cross-section angle can
+    # form, so what stays is set by the friction, not by the supply
+    half = math.sqrt(bulk_volume / (SLICE_POUR_EXCESS * math.tan(math.radians(35.0)) * length))
+    zone_half = max(2.0 * d, 0.2 * half)
+    batch = max(10, math.ceil(count / max(int(pour_batches), 1)))
+    zone_h = max(3 * d, batch * p.volume / (p.loose_fraction * 2 * (zone_half - p.bounding) * length))
+    z0 = 4 * d
+    ridge_max = half * math.tan(math.radians(60.0))
+    sim = _new_sim(
+        (-half - 6 * d, 0.0, 0.0),
+        (half + 6 * d, length, z0 + ridge_max + zone_h + 8 * d),
+        seed,
+        threads,
+        periodic=(False, True, False),
+    )
+    sim.set_interaction(material, material, interaction)
+    sim.set_interaction(material, wall_material, interaction)
+    inserted = 0
+
+    def pour_batch() -> int:
+        on = sim.spheres.positions[:, 2] > z0 if len(sim.spheres) else np.zeros(0, bool)
+        top = float((sim.spheres.positions[on, 2] + sim.spheres.radii[on]).max()) if np.any(on) else z0
+        lo = (-zone_half, 0.0, max(top, z0) + 2 * d)
+        region = BoxRegion(lo, (zone_half, length, lo[2] + zone_h))
+        return _insert(sim, p, region, min(batch, count - inserted), material, rng)
+
+    inserted += pour_batch()  # walls after the first particles (the engine sizes wall history then)
+    _strip_with_rims(sim, wall_material, half, length, z0, d)
+    _vtk_writer(sim, vtk_dir, 0.05)
+    fall = math.sqrt(2.0 * (zone_h + 2 * d) / G)
+    sim.run(fall, progress=progress)
+    while inserted < count and sim.time < max_time:
+        inserted += pour_batch()
+        sim.run(fall, progress=progress)
+    sim.run(rest_time, progress=progress)
+    settled = _run_until_rest(sim, max(max_time - sim.time, 0.05), v_rest, progress)
+    geometry = {
+        "pedestal_width_m": 2 * half,
+        "slice_length_m": length,
+        "base_height_m": z0,
+        "particle_diameter_m": d,
+        "pour_zone_half_width_m": zone_half,
+        "pour_batch": batch,
+    }
+    return sim, z0, inserted, geometry, math.nan, settled
+
+
+def _column_tops(pos: np.ndarray, rad: np.ndarray, d: float) -> np.ndarray:
+    """Highest sphere top [m] of every (x, y) column of width d."""
+    ix = np.floor((pos[:, 0] - pos[:, 0].min()) / d).astype(np.int64)
+    iy = np.floor((pos[:, 1] - pos[:, 1].min()) / d).astype(np.int64)
+    cell = ix * (int(iy.max()) + 1) + iy
+    tops = pos[:, 2] + rad
+    order = np.lexsort((-tops, cell))
+    first = np.ones(order.size, bool)
+    first[1:] = cell[order][1:] != cell[order][:-1]
+    return tops[order][first]
+
+
+def _ridge_result(sim, z0, inserted, geometry, settled, p, start, seed, material, interaction, keep, method):
+    """Measure the drained ridge (:func:`measure_ridge_angle`) and pack a :class:`ReposeTestResult`."""
+    from .angle import measure_ridge_angle
+
+    d = p.d_eq
+    pos, rad = sim.spheres.positions, sim.spheres.radii
+    half = 0.5 * geometry["pedestal_width_m"]
+    length = geometry["slice_length_m"]
+    on_base = (pos[:, 2] > z0) & (np.abs(pos[:, 0]) < half + d)
+    if np.count_nonzero(on_base) < 10:
+        raise SimulationError(
+            f"only {int(np.count_nonzero(on_base))} particles stayed on the pedestal strip; the material "
+            "drained off entirely (friction too low for a heap?)"
+        )
+    m = measure_ridge_angle(
+        pos[on_base],
+        rad[on_base],
+        period_y=(0.0, length),
+        n_segments=max(1, int(length / (2.0 * d))),
+        axis_x=0.0,
+        floor_z=z0,
+        bin_width=d,
+        base_half_width=half,
+    )
+    geometry = {
+        **geometry,
+        "flank_angle_deg": m.angle_deg,
+        "flank_spread_deg": m.spread_deg,
+        "left_flank_deg": m.left_deg,
+        "right_flank_deg": m.right_deg,
+        "flank_fits": m.fits,
+        "fixed_base_angle_deg": m.fixed_base_angle_deg,
+        "cross_section_m2": m.cross_section_m2,
+    }
+    return ReposeTestResult(
+        # the fixed-base angle: an integral over the ridge, far less seed scatter than the flank fits
+        angle_deg=m.fixed_base_angle_deg,
+        angle_spread_deg=m.spread_deg,
+        sector_angles_deg=[float(a) for a in m.flank_angles_deg.ravel()],
+        pile_height_m=m.height_m,
+        bulk_density_kg_m3=math.nan,
+        particles=int(np.count_nonzero(on_base)),
+        inserted=inserted,
+        removed=int(sim.removed_count),
+        runtime_s=time.perf_counter() - start,
+        simulated_time_s=float(sim.time),
+        steps=int(sim.step_count),
+        settled=settled,
+        method=method,
+        seed=int(seed),
+        material=material.to_dict(),
+        interaction=interaction.to_dict(),
+        geometry=geometry,
+        positions=pos.copy() if keep else None,
+        radii=rad.copy() if keep else None,
+    )
+
+
 # ----------------------------------------------------------------------------- sweep simulator
 def repose_simulation(params: dict) -> dict:
     """Sweep/calibration simulator: one repose-angle test from a complete job input.
@@ -962,4 +1339,5 @@ def _repose_from_config(cfg, seed, progress, count, method, threads, vtk_dir, ke
         progress=progress,
         vtk_dir=vtk_dir,
         keep_positions=keep_positions,
+        slice_length_diameters=spec.slice_length_diameters,
     )

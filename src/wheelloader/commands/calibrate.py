@@ -129,7 +129,11 @@ def repose(
     material: Path = typer.Argument(..., help="Bulk-material YAML."),
     seed: int = typer.Option(0, "--seed"),
     count: int | None = typer.Option(None, "--count", help="Particles (default: the file's)."),
-    method: str | None = typer.Option(None, "--method", help="lifted_cylinder|pedestal_pour|funnel_pour."),
+    method: str | None = typer.Option(
+        None,
+        "--method",
+        help="lifted_cylinder|pedestal_pour|funnel_pour|slice_pedestal_drain|slice_pedestal_pour.",
+    ),
     vtk: Path | None = typer.Option(None, "--vtk", help="Write VTK frames to this directory."),
     progress: bool = typer.Option(True, "--progress/--no-progress"),
     json_out: bool = typer.Option(False, "--json", help="Print JSON."),

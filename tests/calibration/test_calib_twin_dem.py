@@ -1,0 +1,97 @@
+"""Twin experiment on the DEM engine (issue 6, check 1), slow.
+
+Truth: a repose angle simulated with known (restitution, static friction, rolling friction);
+only that angle is handed to the Bayesian calibrator (budget 16 DEM runs). The calibrated
+material must reproduce the angle within 0.5 deg when simulated with another seed, and the
+known parameters must lie inside the reported consistent set.
+
+The repose test is the low-noise slice geometry ``slice_pedestal_pour`` (a ridge poured onto a
+raised strip in a slice periodic along the ridge; the fixed-base angle of the retained ridge,
+see ``virtual_tests``): its seed-to-seed scatter at this size is measured in
+docs/validation-calibration.md, section 5 (about 0.2 deg, against 1.3-1.7 deg for one
+lifted-cylinder pile). Every DEM run uses one thread (``threads=1``), so the result is
+bit-identical on any machine; the jobs go through the sweep runner with two local processes.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import pytest
+
+from wheelloader.calibration.calibrate import calibrate
+from wheelloader.calibration.material import load_bulk_material
+from wheelloader.calibration.virtual_tests import repose_simulation
+
+ROOT = Path(__file__).resolve().parents[2]
+SOFT = ROOT / "examples" / "materials" / "soft_spheres.yaml"
+
+TRUTH = {"restitution": 0.5, "static_friction": 0.6, "rolling_friction": 0.15}
+TARGET_SEED = 100  # the "measurement"
+CALIBRATION_SEED = 0  # every calibration run (and the Latin hypercube)
+REPLAY_SEED = 200  # the independent check
+
+
+def slice_material():
+    """The soft spheres in the slice pour: 3000 spheres poured, 6 d period, 4 s simulated at most."""
+    cfg = load_bulk_material(SOFT)
+    data = cfg.model_dump()
+    data["repose_test"].update(
+        method="slice_pedestal_pour", count=3000, slice_length_diameters=6.0, rest_time_s=0.25, max_time_s=4.0
+    )
+    return type(cfg).model_validate(data)
+
+
+@pytest.mark.slow
+def test_twin_experiment_on_the_dem(tmp_path: Path) -> None:
+    cfg = slice_material()
+    fixed = {"material": cfg.model_dump(mode="json", exclude={"calibrated"}), "threads": 1}
+    start = time.perf_counter()
+    target = repose_simulation({**fixed, **TRUTH, "seed": TARGET_SEED})["repose_angle_deg"]
+    result = calibrate(
+        repose_simulation,
+        {"repose_angle_deg": target},
+        method="bayes",
+        bounds=cfg.calibration.bounds,
+        budget=16,
+        tolerances={"repose_angle_deg": 0.5},
+        fixed_params=fixed,
+        seed=CALIBRATION_SEED,
+        store=tmp_path / "store",
+        workers=2,
+        progress=False,
+    )
+    replay = repose_simulation({**fixed, **result.params, "seed": REPLAY_SEED})["repose_angle_deg"]
+    wall = time.perf_counter() - start
+    best = result.simulated["repose_angle_deg"]
+    print(
+        f"twin: target {target:.3f} deg (seed {TARGET_SEED}); {result.dem_runs} runs, best {best:.3f} at "
+        f"{result.params}; replay (seed {REPLAY_SEED}) {replay:.3f} ({replay - target:+.3f}); truth in set "
+        f"{result.contains(TRUTH)}; set {result.consistent_fraction:.0%} of the box; wall {wall:.0f} s; "
+        f"{result.note}"
+    )
+    assert result.dem_runs <= 16
+    assert result.converged
+    assert abs(replay - target) <= 0.5, (replay, target)
+    assert result.contains(TRUTH), result.consistent_ranges
+
+
+def test_slice_methods_reject_bad_sizes() -> None:
+    """Bad sizes fail before any DEM work, naming field, value and what is allowed."""
+    from wheelloader import dem
+    from wheelloader.calibration.virtual_tests import repose_angle_test
+    from wheelloader.errors import InputError
+
+    mat = dem.Material("soft", density=2500.0, poisson_ratio=0.25, shear_modulus=1e6)
+    inter = dem.Interaction(restitution=0.5, static_friction=0.5, rolling_friction=0.1)
+    for method in ("slice_pedestal_pour", "slice_pedestal_drain"):
+        with pytest.raises(InputError, match="count = 100 .*>= 300 particles"):
+            repose_angle_test(mat, inter, radius=0.005, count=100, method=method, progress=False)
+        with pytest.raises(InputError, match="slice_length_diameters = 3.0 .*>= 6 particle diameters"):
+            repose_angle_test(
+                mat, inter, radius=0.005, count=1000, method=method, slice_length_diameters=3.0,
+                progress=False,
+            )
+    with pytest.raises(InputError, match="particle"):
+        repose_angle_test(mat, inter, radius=-0.005, count=1000, method="slice_pedestal_pour", progress=False)
