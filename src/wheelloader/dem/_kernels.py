@@ -197,7 +197,7 @@ def _wrap_cell(c, nc):
 
 @njit(parallel=True, cache=True)
 def _scan_pairs(
-    fill,
+    once,
     pos,
     rad,
     uid,
@@ -211,15 +211,19 @@ def _scan_pairs(
     inv_length,
     skin,
     counts,
+    touch,
     off,
     out_j,
-    out_uid,
+    used,
     T,
 ):
-    """Count (fill=False) or write (fill=True) the half-list partners of every sphere.
+    """Find the half-list partners of every sphere: row i gets ``counts[i]`` of them, sorted by uid.
 
-    The fill pass stores in ``counts[i]`` how many of row i's partners overlap sphere i now
-    (the contacts, which cost the pair loop several times a listed pair out of contact).
+    ``once``: a single pass; thread t writes its rows one after another into ``out_j[t]``
+    (T, cap) and the entries used into ``used[t]`` (more than cap: it overflowed, and the
+    caller runs the other mode). Otherwise ``out_j`` (1, total) is the final list, row i at
+    ``off[i]`` (``counts`` from a pass ``once``). ``touch[i]``: how many of row i's partners
+    overlap sphere i now (contacts cost the pair loop several times a listed pair).
     """
     n = pos.shape[0]
     px = periodic[0]
@@ -231,7 +235,9 @@ def _scan_pairs(
     ilx = inv_length[0]
     ily = inv_length[1]
     ilz = inv_length[2]
+    cap = out_j.shape[1]
     for t in prange(T):
+        w = 0
         for i in range((n * t) // T, (n * (t + 1)) // T):
             ci = cell_of[i]
             cx = ci % nc[0]
@@ -246,9 +252,12 @@ def _scan_pairs(
             r_touch = rad[i]
             cnt = 0
             ntouch = 0
-            k0 = 0
-            k_end = 0
-            if fill:
+            if once:
+                orow = np.int64(t)
+                k0 = w
+                k_end = cap
+            else:
+                orow = 0
                 k0 = off[i]
                 k_end = off[i + 1]
             az, nz_ = _neighbour_range(cz, nc[2], periodic[2])
@@ -291,32 +300,47 @@ def _scan_pairs(
                             dd = ddx * ddx + ddy * ddy + ddz * ddz
                             uj = uid[j]
                             listed = (uj > ui) & (body[j] != bi) & (dd < cut * cut)
-                            if fill:
-                                # the row has exactly as many slots as listed partners (count
-                                # pass), so a slot past its end is never needed
-                                if k0 + cnt < k_end:
-                                    out_j[k0 + cnt] = j
-                                    out_uid[k0 + cnt] = uj
-                                touch = r_touch + rj
-                                ntouch += listed & (dd < touch * touch)
+                            # a slot past the row's end (fill) or the buffer's (once) is
+                            # never needed: the row has exactly its partners' slots, or the
+                            # buffer overflowed and the caller fills the list again
+                            if k0 + cnt < k_end:
+                                out_j[orow, k0 + cnt] = j
+                            r_t = r_touch + rj
+                            ntouch += listed & (dd < r_t * r_t)
                             cnt += listed
-            if not fill:
-                counts[i] = cnt
-            else:
-                counts[i] = ntouch
+            counts[i] = cnt
+            touch[i] = ntouch
+            if k0 + cnt <= k_end:
                 # insertion sort of the row by partner uid (rows are short)
-                a = k0
-                b = k0 + cnt
-                for p in range(a + 1, b):
-                    ku = out_uid[p]
-                    kj = out_j[p]
+                for p in range(k0 + 1, k0 + cnt):
+                    kj = out_j[orow, p]
+                    ku = uid[kj]
                     q = p - 1
-                    while q >= a and out_uid[q] > ku:
-                        out_uid[q + 1] = out_uid[q]
-                        out_j[q + 1] = out_j[q]
+                    while q >= k0 and uid[out_j[orow, q]] > ku:
+                        out_j[orow, q + 1] = out_j[orow, q]
                         q -= 1
-                    out_uid[q + 1] = ku
-                    out_j[q + 1] = kj
+                    out_j[orow, q + 1] = kj
+            w += cnt
+        used[t] = w
+
+
+@njit(parallel=True, cache=True)
+def _copy_rows(tmp_j, used, off, nb_j, nb_uid, uid, n, T):
+    """Copy each thread's rows (written one after another by :func:`_scan_pairs` ``once``) into the list."""
+    for t in prange(T):
+        base = off[(n * t) // T]
+        for q in range(used[t]):
+            j = tmp_j[t, q]
+            nb_j[base + q] = j
+            nb_uid[base + q] = uid[j]
+
+
+@njit(parallel=True, cache=True)
+def _list_uids(nb_j, nb_uid, uid, total, T):
+    """Partner uids of the first ``total`` list slots."""
+    for t in prange(T):
+        for k in range((total * t) // T, (total * (t + 1)) // T):
+            nb_uid[k] = uid[nb_j[k]]
 
 
 @njit(parallel=True, cache=True)
@@ -408,41 +432,13 @@ def build_neighbour_list(
         c = cell_of[i]
         cell_items[fillp[c]] = i
         fillp[c] += 1
-    counts = np.zeros(n, dtype=np.int64)
-    _scan_pairs(
-        False,
-        pos,
-        rad,
-        uid,
-        body,
-        cell_of,
-        cell_start,
-        cell_items,
-        nc,
-        periodic,
-        length,
-        inv_length,
-        skin,
-        counts,
-        off,
-        nb_j,
-        nb_uid,
-        T,
-    )
-    if off.shape[0] != n + 1:
-        off = np.empty(n + 1, dtype=np.int64)
-        row_uid = np.empty(n, dtype=np.int64)
-    off[0] = 0
-    for i in range(n):
-        off[i + 1] = off[i] + counts[i]
-    total = off[n]
-    if total > nb_j.shape[0]:
-        cap = int(total * 1.3) + 64
-        nb_j = np.empty(cap, dtype=np.int32)
-        nb_uid = np.empty(cap, dtype=np.int64)
-        nb_ht = np.empty((cap, 3))
-        if use_hr:
-            nb_hr = np.empty((cap, 3))
+    counts = np.empty(n, dtype=np.int64)
+    touch = np.empty(n, dtype=np.int64)
+    used = np.empty(T, dtype=np.int64)
+    # one pass into per-thread buffers sized from the last list (+50 %); if one overflows
+    # (the first build, or a sudden compaction) a second pass fills the list at known offsets
+    cap = (3 * old_off[old_off.shape[0] - 1]) // (2 * T) + 1024 if old_off.shape[0] > 0 else 1024
+    tmp_j = np.empty((T, cap), dtype=np.int32)
     _scan_pairs(
         True,
         pos,
@@ -458,11 +454,55 @@ def build_neighbour_list(
         inv_length,
         skin,
         counts,
+        touch,
         off,
-        nb_j,
-        nb_uid,
+        tmp_j,
+        used,
         T,
     )
+    if off.shape[0] != n + 1:
+        off = np.empty(n + 1, dtype=np.int64)
+        row_uid = np.empty(n, dtype=np.int64)
+    off[0] = 0
+    for i in range(n):
+        off[i + 1] = off[i] + counts[i]
+    total = off[n]
+    if total > nb_j.shape[0]:
+        cap_list = int(total * 1.3) + 64
+        nb_j = np.empty(cap_list, dtype=np.int32)
+        nb_uid = np.empty(cap_list, dtype=np.int64)
+        nb_ht = np.empty((cap_list, 3))
+        if use_hr:
+            nb_hr = np.empty((cap_list, 3))
+    overflow = False
+    for t in range(T):
+        if used[t] > cap:
+            overflow = True
+    if overflow:
+        _scan_pairs(
+            False,
+            pos,
+            rad,
+            uid,
+            body,
+            cell_of,
+            cell_start,
+            cell_items,
+            nc,
+            periodic,
+            length,
+            inv_length,
+            skin,
+            counts,
+            touch,
+            off,
+            nb_j.reshape((1, nb_j.shape[0])),
+            used,
+            T,
+        )
+        _list_uids(nb_j, nb_uid, uid, total, T)
+    else:
+        _copy_rows(tmp_j, used, off, nb_j, nb_uid, uid, n, T)
     # map uid -> row of the old list, then merge
     for o in range(old_row_uid.shape[0]):
         row_of_uid[old_row_uid[o]] = o
@@ -474,14 +514,14 @@ def build_neighbour_list(
     # balance the pair loop: thread t gets rows of about 1/T of the estimated cost, a listed
     # pair counting 1 and a pair in contact CONTACT_COST more (a falling column has its
     # contacts in the impact zone only, so equal pair counts would leave one thread waiting)
-    weight = total + CONTACT_COST * np.sum(counts)
+    weight = total + CONTACT_COST * np.sum(touch)
     bounds[0] = 0
     r = 0
     acc = 0
     for t in range(1, T):
         target = (weight * t) // T
         while r < n and acc < target:
-            acc += off[r + 1] - off[r] + CONTACT_COST * counts[r]
+            acc += off[r + 1] - off[r] + CONTACT_COST * touch[r]
             r += 1
         bounds[t] = r
     bounds[T] = n
