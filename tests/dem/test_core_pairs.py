@@ -1,0 +1,207 @@
+"""The compiled neighbour list and pair loop against plain-Python references.
+
+* Neighbour list: every pair within r_i + r_j + skin (minimum image on periodic axes),
+  each once, rows sorted by partner uid, on both build paths (the single scan into
+  per-thread buffers, and the two-pass fill it falls back to when a buffer overflows).
+* Pair loop (gathered, vectorised contact blocks): forces, torques and the updated
+  tangential and rolling histories of every contact equal the documented laws evaluated
+  pair by pair in pure Python (`normal_force`, `tangential_force`, the three rolling
+  models), for a two-material system whose three material pairs use the three rolling
+  models, with sticking and sliding contacts, on 1 and 2 threads.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from wheelloader.dem import _kernels as K
+from wheelloader.dem import contact as C
+
+SKIN = 0.001
+
+
+SPACING = 0.009
+
+
+def _spheres(n_side: int = 8, seed: int = 3):
+    """A jittered lattice of polydisperse spheres with many small overlaps."""
+    rng = np.random.default_rng(seed)
+    g = np.stack(np.meshgrid(*[np.arange(n_side)] * 3, indexing="ij"), -1).reshape(-1, 3)
+    pos = 0.006 + g * SPACING + rng.uniform(-0.0008, 0.0008, g.shape)
+    rad = rng.uniform(0.0045, 0.0055, len(pos))
+    return np.ascontiguousarray(pos), rad, rng
+
+
+def _build(pos, rad, lo, hi, periodic, T, old=None):
+    n = len(pos)
+    uid = np.arange(n, dtype=np.int64)
+    body = np.arange(n, dtype=np.int64)
+    empty = (np.zeros(1, np.int64), np.zeros(0, np.int32), np.zeros(0, np.int64), np.zeros((0, 3)),
+             np.zeros((0, 3)), np.zeros(0, np.int64))
+    spare = empty
+    old = old if old is not None else empty
+    out = K.build_neighbour_list(
+        pos, rad, uid, body, np.asarray(lo, float), np.asarray(hi, float), np.array(periodic), SKIN, T,
+        *spare[:4], spare[4], spare[5], *old[:4], old[4], old[5], np.full(n, -1, np.int64), False,
+        np.zeros(T + 1, np.int64),
+    )
+    return out, uid
+
+
+def _brute_pairs(pos, rad, lo, hi, periodic):
+    length = np.asarray(hi) - np.asarray(lo)
+    d = pos[:, None, :] - pos[None, :, :]
+    for a in range(3):
+        if periodic[a]:
+            d[..., a] -= length[a] * np.round(d[..., a] / length[a])
+    dist = np.sqrt((d**2).sum(-1))
+    upper = np.arange(len(pos))[None, :] > np.arange(len(pos))[:, None]
+    i, j = np.nonzero((dist < rad[:, None] + rad[None, :] + SKIN) & upper)
+    return set(zip(i.tolist(), j.tolist(), strict=True))
+
+
+@pytest.mark.parametrize("periodic", [(False, False, False), (True, False, True)])
+@pytest.mark.parametrize("threads", [1, 2])
+def test_neighbour_list_equals_brute_force_on_both_build_paths(periodic, threads):
+    pos, rad, _ = _spheres()
+    lo, hi = (0.0, 0.0, 0.0), (SPACING * 8,) * 3
+    truth = _brute_pairs(pos, rad, lo, hi, periodic)
+    assert len(truth) > 1200
+    first, uid = _build(pos, rad, lo, hi, periodic, threads)  # no previous list: buffers overflow
+    second, _ = _build(pos, rad, lo, hi, periodic, threads, old=first)  # sized from the first: one scan
+    for off, nb_j, nb_uid, *_ in (first, second):
+        total = off[-1]
+        got = {(i, int(j)) for i in range(len(pos)) for j in nb_j[off[i]:off[i + 1]]}
+        assert total == len(truth) and got == truth
+        assert np.array_equal(nb_uid[:total], uid[nb_j[:total]])
+        for i in range(len(pos)):
+            assert np.all(np.diff(nb_uid[off[i]:off[i + 1]]) > 0)
+
+
+def _materials():
+    a = C.Material("a", density=2500.0, poisson_ratio=0.3, youngs_modulus=5e6)
+    b = C.Material("b", density=3000.0, poisson_ratio=0.25, shear_modulus=3e6)
+    inter = {
+        (0, 0): C.Interaction(0.5, 0.5, rolling_friction=0.1, rolling_model="cdt"),
+        (0, 1): C.Interaction(0.3, 0.3, rolling_friction=0.2, rolling_model="edem_standard"),
+        (1, 1): C.Interaction(0.7, 0.8, rolling_friction=0.15, rolling_model="epsd", rolling_damping=0.3),
+    }
+    return [a, b], inter
+
+
+def _reference(pos, vel, omg, rad, mat, meff, ieff, off, nb_j, ht, hr, tab, dt):
+    """Forces, torques and histories pair by pair, in pure Python, from the documented laws."""
+    n = len(pos)
+    force = np.zeros((n, 3))
+    torque = np.zeros((n, 3))
+    ht = ht.copy()
+    hr = hr.copy()
+    normal_force = C.normal_force.py_func
+    tangential_force = C.tangential_force.py_func
+    epsd = C.rolling_torque_epsd.py_func
+    contacts = sliding = 0
+    for i in range(n):
+        for k in range(off[i], off[i + 1]):
+            j = nb_j[k]
+            d = pos[i] - pos[j]
+            dist = math.sqrt(d @ d)
+            overlap = rad[i] + rad[j] - dist
+            if overlap <= 0.0:
+                ht[k] = 0.0
+                continue
+            contacts += 1
+            nrm = d / dist
+            a_i = rad[i] - overlap / 2
+            a_j = rad[j] - overlap / 2
+            r_star = rad[i] * rad[j] / (rad[i] + rad[j])
+            m_star = meff[i] * meff[j] / (meff[i] + meff[j])
+            mi, mj = mat[i], mat[j]
+            vr = vel[i] - vel[j] - np.cross(a_i * omg[i] + a_j * omg[j], nrm)
+            vn = vr @ nrm
+            vt = vr - vn * nrm
+            fn, fe, kn = normal_force(overlap, vn, tab["e_star"][mi, mj], r_star, m_star, tab["beta"][mi, mj])
+            h = ht[k].copy()
+            ft = np.array(tangential_force(h, *nrm, *vt, overlap, fn, tab["g_star"][mi, mj], r_star, m_star,
+                                           tab["beta"][mi, mj], tab["mu_s"][mi, mj], dt))
+            sliding += abs(math.sqrt(ft @ ft) - tab["mu_s"][mi, mj] * abs(fn)) < 1e-12 * abs(fn)
+            ht[k] = h
+            f = fn * nrm + ft
+            ti = -a_i * np.cross(nrm, ft)
+            tj = -a_j * np.cross(nrm, ft)
+            mu_r = tab["mu_r"][mi, mj]
+            model = tab["model"][mi, mj]
+            if model == C.ROLL_CDT:
+                w = omg[i] - omg[j]
+                wt = w - (w @ nrm) * nrm
+                wmag = math.sqrt(w @ w)
+                inertia = ieff[i] * ieff[j] / (ieff[i] + ieff[j])
+                if wmag > 0:
+                    scale = min(mu_r * fe * r_star / wmag, inertia / dt)
+                    ti -= scale * wt
+                    tj += scale * wt
+            elif model == C.ROLL_EDEM_STANDARD:
+                for w, a, inertia, t in ((omg[i], a_i, ieff[i], ti), (omg[j], a_j, ieff[j], tj)):
+                    wmag = math.sqrt(w @ w)
+                    if wmag > 0:
+                        t -= min(mu_r * abs(fn) * a, inertia * wmag / dt) * w / wmag
+            else:
+                w = omg[i] - omg[j]
+                wt = w - (w @ nrm) * nrm
+                ii = meff[i] * rad[i] ** 2
+                jj = meff[j] * rad[j] ** 2
+                hrk = hr[k].copy()
+                r = np.array(epsd(hrk, *nrm, *wt, kn, fe, r_star, mu_r, tab["eta_r"][mi, mj],
+                                  1.4 * ii * jj / (ii + jj), dt))
+                hr[k] = hrk
+                ti += r
+                tj -= r
+            force[i] += f
+            force[j] -= f
+            torque[i] += ti
+            torque[j] += tj
+    return force, torque, ht, hr, contacts, sliding
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_pair_loop_equals_the_laws_pair_by_pair(threads):
+    pos, rad, rng = _spheres()
+    n = len(pos)
+    lo, hi = (0.0, 0.0, 0.0), (0.08, 0.08, 0.08)
+    (off, nb_j, nb_uid, _, _, _), _ = _build(pos, rad, lo, hi, (False, False, False), threads)
+    materials, inter = _materials()
+    mat = rng.integers(0, 2, n).astype(np.int64)
+    dens = np.array([m.density for m in materials])[mat]
+    meff = dens * 4 / 3 * math.pi * rad**3
+    ieff = 0.4 * meff * rad**2
+    vel = rng.normal(0, 0.05, (n, 3))
+    omg = rng.normal(0, 20.0, (n, 3))
+    total = off[-1]
+    # stored displacements up to ~0.2 mm: some contacts stick, others slide
+    ht = rng.normal(0, 1e-4, (total, 3))
+    hr = rng.normal(0, 1e-7, (total, 3))
+    tab = C.interaction_table(materials, inter)
+    dt = 1e-5
+    f_ref, t_ref, ht_ref, hr_ref, contacts, sliding = _reference(
+        pos, vel, omg, rad, mat, meff, ieff, off, nb_j, ht, hr, tab, dt
+    )
+    assert contacts > 800 and 0.1 * contacts < sliding < 0.9 * contacts
+    assert len(set(zip(mat[np.repeat(np.arange(n), np.diff(off))], mat[nb_j[:total]], strict=True))) >= 3
+    fbuf = np.zeros((threads, n, 3))
+    tbuf = np.zeros((threads, n, 3))
+    bounds = np.array([(n * t) // threads for t in range(threads + 1)])
+    ht_k, hr_k = ht.copy(), hr.copy()
+    K.pair_forces(
+        pos, vel, omg, rad, mat, meff, ieff, off, nb_j, ht_k, hr_k, np.zeros(3, bool), np.ones(3), np.ones(3),
+        tab["e_star"], tab["g_star"], tab["mu_s"], tab["mu_r"], tab["eta_r"], tab["model"],
+        *K.pair_tables(tab["e_star"], tab["g_star"], tab["beta"], tab["mu_r"], tab["model"]),
+        dt, fbuf, tbuf, bounds, threads, *K.pair_scratch(threads),
+    )
+    f_scale = np.abs(f_ref).max()
+    t_scale = np.abs(t_ref).max()
+    np.testing.assert_allclose(fbuf.sum(0), f_ref, rtol=0, atol=1e-12 * f_scale)
+    np.testing.assert_allclose(tbuf.sum(0), t_ref, rtol=0, atol=1e-12 * t_scale)
+    np.testing.assert_allclose(ht_k[:total], ht_ref[:total], rtol=0, atol=1e-12 * np.abs(ht_ref).max())
+    np.testing.assert_allclose(hr_k[:total], hr_ref[:total], rtol=0, atol=1e-12 * np.abs(hr_ref).max())
