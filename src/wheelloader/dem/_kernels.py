@@ -551,11 +551,12 @@ def _col(c, f):
 
 @njit(cache=True)
 def pair_scratch(T):
-    """Per-thread scratch of :func:`pair_forces`: gathered inputs, results, (i, j, slot)."""
+    """Per-thread scratch of :func:`pair_forces`: gathered inputs, results, (i, j, slot) of the
+    contacts and the slots out of contact."""
     return (
         np.zeros((T, PAIR_IN * PAIR_BLOCK)),
         np.zeros((T, PAIR_OUT * PAIR_BLOCK)),
-        np.zeros((T, 3 * PAIR_BLOCK), dtype=np.uint64),
+        np.zeros((T, 4 * PAIR_BLOCK), dtype=np.uint64),
     )
 
 
@@ -648,7 +649,10 @@ def _gather_block(
 ):
     """Gather up to PAIR_BLOCK pairs in contact from row i, slot k on; reset the others' history.
 
-    Returns ``(count, i, k)``: the contacts gathered and where the next block starts.
+    Two passes, neither with a branch on the (unpredictable) contact test: the first sorts
+    the listed pairs into contacts and non-contacts by writing each to both lists and
+    advancing one; the second gathers the contacts' data. Returns ``(count, i, k)``: the
+    contacts gathered and where the next block starts.
     """
     px = periodic[0]
     py = periodic[1]
@@ -660,15 +664,15 @@ def _gather_block(
     ily = inv_length[1]
     ilz = inv_length[2]
     nct = 0
-    while i < row_stop and nct < PAIR_BLOCK:
+    nfree = 0
+    while i < row_stop and nct < PAIR_BLOCK and nfree < PAIR_BLOCK:
         iu = np.uint64(i)
         row_end = off[iu + np.uint64(1)]
         xi = pos[iu, 0]
         yi = pos[iu, 1]
         zi = pos[iu, 2]
         ri = rad[iu]
-        mi = np.uint64(mat[iu])
-        while k < row_end and nct < PAIR_BLOCK:
+        while k < row_end and nct < PAIR_BLOCK and nfree < PAIR_BLOCK:
             ku = np.uint64(k)
             j = np.uint64(nb_j[ku])
             dx = _min_image(xi - pos[j, 0], px, lx, ilx)
@@ -676,48 +680,57 @@ def _gather_block(
             dz = _min_image(zi - pos[j, 2], pz, lz, ilz)
             rj = rad[j]
             rsum = ri + rj
-            if dx * dx + dy * dy + dz * dz < rsum * rsum:
-                c = np.uint64(nct)
-                mj = np.uint64(mat[j])
-                X[c] = dx
-                X[_col(c, 1)] = dy
-                X[_col(c, 2)] = dz
-                X[_col(c, 3)] = ri
-                X[_col(c, 4)] = rj
-                X[_col(c, 5)] = vel[iu, 0] - vel[j, 0]
-                X[_col(c, 6)] = vel[iu, 1] - vel[j, 1]
-                X[_col(c, 7)] = vel[iu, 2] - vel[j, 2]
-                X[_col(c, 8)] = omg[iu, 0]
-                X[_col(c, 9)] = omg[iu, 1]
-                X[_col(c, 10)] = omg[iu, 2]
-                X[_col(c, 11)] = omg[j, 0]
-                X[_col(c, 12)] = omg[j, 1]
-                X[_col(c, 13)] = omg[j, 2]
-                X[_col(c, 14)] = meff[iu]
-                X[_col(c, 15)] = meff[j]
-                X[_col(c, 16)] = ieff[iu]
-                X[_col(c, 17)] = ieff[j]
-                X[_col(c, 18)] = ht[ku, 0]
-                X[_col(c, 19)] = ht[ku, 1]
-                X[_col(c, 20)] = ht[ku, 2]
-                X[_col(c, 21)] = t_estar[mi, mj]
-                X[_col(c, 22)] = t_gstar[mi, mj]
-                X[_col(c, 23)] = t_mus[mi, mj]
-                X[_col(c, 24)] = t_cn[mi, mj]
-                X[_col(c, 25)] = t_gt[mi, mj]
-                X[_col(c, 26)] = t_mucdt[mi, mj]
-                I[c] = iu
-                I[_col(c, 1)] = j
-                I[_col(c, 2)] = ku
-                nct += 1
-            else:
-                # not touching (any more): the pair starts afresh when it touches again
-                ht[ku, 0] = 0.0
-                ht[ku, 1] = 0.0
-                ht[ku, 2] = 0.0
+            touching = dx * dx + dy * dy + dz * dz < rsum * rsum
+            c = np.uint64(nct)
+            X[c] = dx
+            X[_col(c, 1)] = dy
+            X[_col(c, 2)] = dz
+            X[_col(c, 3)] = ri
+            X[_col(c, 4)] = rj
+            I[c] = iu
+            I[_col(c, 1)] = j
+            I[_col(c, 2)] = ku
+            I[_col(np.uint64(nfree), 3)] = ku
+            nct += touching
+            nfree += 1 - touching
             k += 1
         if k >= row_end:
             i += 1
+    # pairs out of contact start afresh when they touch again
+    for q0 in range(nfree):
+        kf = I[_col(np.uint64(q0), 3)]
+        ht[kf, 0] = 0.0
+        ht[kf, 1] = 0.0
+        ht[kf, 2] = 0.0
+    for c0 in range(nct):
+        c = np.uint64(c0)
+        iu = I[c]
+        j = I[_col(c, 1)]
+        ku = I[_col(c, 2)]
+        mi = np.uint64(mat[iu])
+        mj = np.uint64(mat[j])
+        X[_col(c, 5)] = vel[iu, 0] - vel[j, 0]
+        X[_col(c, 6)] = vel[iu, 1] - vel[j, 1]
+        X[_col(c, 7)] = vel[iu, 2] - vel[j, 2]
+        X[_col(c, 8)] = omg[iu, 0]
+        X[_col(c, 9)] = omg[iu, 1]
+        X[_col(c, 10)] = omg[iu, 2]
+        X[_col(c, 11)] = omg[j, 0]
+        X[_col(c, 12)] = omg[j, 1]
+        X[_col(c, 13)] = omg[j, 2]
+        X[_col(c, 14)] = meff[iu]
+        X[_col(c, 15)] = meff[j]
+        X[_col(c, 16)] = ieff[iu]
+        X[_col(c, 17)] = ieff[j]
+        X[_col(c, 18)] = ht[ku, 0]
+        X[_col(c, 19)] = ht[ku, 1]
+        X[_col(c, 20)] = ht[ku, 2]
+        X[_col(c, 21)] = t_estar[mi, mj]
+        X[_col(c, 22)] = t_gstar[mi, mj]
+        X[_col(c, 23)] = t_mus[mi, mj]
+        X[_col(c, 24)] = t_cn[mi, mj]
+        X[_col(c, 25)] = t_gt[mi, mj]
+        X[_col(c, 26)] = t_mucdt[mi, mj]
     return nct, i, k
 
 
