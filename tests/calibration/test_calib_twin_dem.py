@@ -7,10 +7,15 @@ known parameters must lie inside the reported consistent set.
 
 The repose test is the low-noise slice geometry ``slice_pedestal_pour`` (a ridge poured onto a
 raised strip in a slice periodic along the ridge; the fixed-base angle of the retained ridge,
-see ``virtual_tests``): its seed-to-seed scatter at this size is measured in
-docs/validation-calibration.md, section 5 (about 0.2 deg, against 1.3-1.7 deg for one
-lifted-cylinder pile). Every DEM run uses one thread (``threads=1``), so the result is
-bit-identical on any machine; the jobs go through the sweep runner with two local processes.
+see ``virtual_tests``): its seed-to-seed scatter at this size is 0.35-0.45 deg
+(docs/validation-calibration.md, section 5.1b), against 1.3-1.7 deg for one lifted-cylinder
+pile. Every DEM run uses one thread (``threads=1``), so the result is bit-identical on any
+machine; the jobs go through the sweep runner with two local processes.
+
+Margin (engine aeb0c88): replay -0.482 deg against the 0.5 deg tolerance. At that scatter
+the replay check holds with a probability of about 60 % per realization, so an engine
+change that alters the trajectories may make this test fail without any calibration
+defect; the seeds (100 / 0 / 200) were not tuned.
 """
 
 from __future__ import annotations

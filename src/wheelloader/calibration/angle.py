@@ -396,7 +396,8 @@ def measure_ridge_angle(
     above the centres; negative heights counted as 0) gives the fixed-base angle
     atan(A / b^2) - an integral over the whole ridge, so it scatters far less between
     realizations than the flank fits (docs/validation-calibration.md, section 5).
-    Raises InputError for bad arguments or when no fit is possible.
+    Raises InputError for bad arguments or when no fit is possible (with a fixed base: the
+    flank statistics are then NaN and only the fixed-base angle is reported).
     """
     pts = _check_points(points)
     if int(n_segments) != n_segments or n_segments < 1:
@@ -472,10 +473,11 @@ def measure_ridge_angle(
                 angles[side, s] = angle
                 used += n_used
     valid = angles[np.isfinite(angles)]
-    if valid.size == 0:
+    if valid.size == 0 and base_half_width is None:
         raise InputError(field="points", value=f"{pts.shape[0]} points",
                          allowed=f"no segment flank has {min_points} flank points; is this a ridge?")
-    spread = float(np.std(valid, ddof=1)) if valid.size > 1 else 0.0
+    # on a fixed base a ridge too low for a flank fit still has a cross-section (flank angle NaN)
+    spread = float(np.std(valid, ddof=1)) if valid.size > 1 else (0.0 if valid.size else math.nan)
     side_mean = [float(np.nanmean(row)) if np.any(np.isfinite(row)) else math.nan for row in angles]
     area = fixed_angle = math.nan
     if base_half_width is not None:
@@ -494,9 +496,9 @@ def measure_ridge_angle(
         area = float(np.sum(mean_h * np.diff(edges)))
         fixed_angle = math.degrees(math.atan(area / b**2))
     return RidgeAngleMeasurement(
-        angle_deg=float(valid.mean()),
+        angle_deg=float(valid.mean()) if valid.size else math.nan,
         spread_deg=spread,
-        sem_deg=spread / math.sqrt(valid.size),
+        sem_deg=spread / math.sqrt(valid.size) if valid.size else math.nan,
         flank_angles_deg=angles,
         left_deg=side_mean[0],
         right_deg=side_mean[1],

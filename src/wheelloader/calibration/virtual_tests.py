@@ -29,8 +29,10 @@ Angle of repose in a periodic slice (low seed scatter, for calibration)
     The domain is periodic along y with period ``L = slice_length_diameters * d``; a raised
     strip (a triangle mesh spanning the period) of width ``2 b`` stands 4 d above the domain
     floor, with a rim one diameter high along each edge (it pins the toe layer; on a bare
-    edge the spheres roll off one by one and the ridge erodes for seconds). Material that
-    leaves the strip falls out of the domain and is removed.
+    edge the spheres roll off one by one and the ridge erodes for seconds). Strip and rims
+    touch the particles with the particle-particle interaction (a base as rough as the
+    material, as a lab fixed base with a glued particle layer). Material that leaves the
+    strip falls out of the domain and is removed.
     ``slice_pedestal_pour``: ``count`` particles are poured in ``pour_batches`` batches from
     a line source (width 2 max(2 d, 0.2 b), the full period long) kept 2 d above the crest;
     b is set so the poured bulk volume is ``SLICE_POUR_EXCESS`` = 3.5 times that of a 35 deg
