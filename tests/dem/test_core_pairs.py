@@ -1,4 +1,4 @@
-"""The compiled neighbour list and pair loop against plain-Python references.
+"""The compiled neighbour list, pair loop and plane stage against plain-Python references.
 
 * Neighbour list: every pair within r_i + r_j + skin (minimum image on periodic axes),
   each once, rows sorted by partner uid, on both build paths (the single scan into
@@ -8,6 +8,8 @@
   pair by pair in pure Python (`normal_force`, `tangential_force`, the three rolling
   models), for a two-material system whose three material pairs use the three rolling
   models, with sticking and sliding contacts, on 1 and 2 threads.
+* Plane stage (gathered, vectorised too): sphere forces and torques, the load and moment on
+  each plane, histories and contact flags, for two planes of two materials.
 """
 
 from __future__ import annotations
@@ -205,3 +207,128 @@ def test_pair_loop_equals_the_laws_pair_by_pair(threads):
     np.testing.assert_allclose(tbuf.sum(0), t_ref, rtol=0, atol=1e-12 * t_scale)
     np.testing.assert_allclose(ht_k[:total], ht_ref[:total], rtol=0, atol=1e-12 * np.abs(ht_ref).max())
     np.testing.assert_allclose(hr_k[:total], hr_ref[:total], rtol=0, atol=1e-12 * np.abs(hr_ref).max())
+
+
+def _plane_reference(pos, vel, omg, rad, mat, meff, ieff, planes, p_ht, p_hr, p_flag, tab, dt):
+    """Plane contacts sphere by sphere in pure Python: forces, torques, wall loads, histories."""
+    normal_force = C.normal_force.py_func
+    tangential_force = C.tangential_force.py_func
+    epsd = C.rolling_torque_epsd.py_func
+    n = len(pos)
+    force = np.zeros((n, 3))
+    torque = np.zeros((n, 3))
+    wall = np.zeros((len(planes), 6))
+    p_ht = p_ht.copy()
+    p_hr = p_hr.copy()
+    models = set()
+    for i in range(n):
+        for p, (point, nrm, mw, ref) in enumerate(planes):
+            h = (pos[i] - point) @ nrm
+            overlap = rad[i] - h
+            if overlap <= 0.0:
+                if p_flag[i] & (1 << p):
+                    p_ht[p, i] = 0.0
+                    p_hr[p, i] = 0.0
+                continue
+            mi = mat[i]
+            a = rad[i] - overlap / 2
+            vr = vel[i] - np.cross(a * omg[i], nrm)
+            vn = vr @ nrm
+            fn, fe, kn = normal_force(
+                overlap, vn, tab["e_star"][mi, mw], rad[i], meff[i], tab["beta"][mi, mw]
+            )
+            hist = p_ht[p, i].copy()
+            ft = np.array(tangential_force(hist, *nrm, *(vr - vn * nrm), overlap, fn, tab["g_star"][mi, mw],
+                                           rad[i], meff[i], tab["beta"][mi, mw], tab["mu_s"][mi, mw], dt))
+            p_ht[p, i] = hist
+            f = fn * nrm + ft
+            t = -a * np.cross(nrm, ft)
+            mu_r, model = tab["mu_r"][mi, mw], tab["model"][mi, mw]
+            models.add(int(model))
+            w = omg[i]
+            wmag = math.sqrt(w @ w)
+            wt = w - (w @ nrm) * nrm
+            if model == C.ROLL_CDT:
+                t -= min(mu_r * fe * rad[i] / wmag, ieff[i] / dt) * wt
+            elif model == C.ROLL_EDEM_STANDARD:
+                t -= min(mu_r * abs(fn) * a, ieff[i] * wmag / dt) * w / wmag
+            else:
+                hr = p_hr[p, i].copy()
+                t += np.array(epsd(hr, *nrm, *wt, kn, fe, rad[i], mu_r, tab["eta_r"][mi, mw],
+                                   1.4 * meff[i] * rad[i] ** 2, dt))
+                p_hr[p, i] = hr
+            force[i] += f
+            torque[i] += t
+            q = pos[i] - h * nrm - ref
+            wall[p, :3] -= f
+            wall[p, 3:] -= np.cross(q, f)
+    return force, torque, wall, p_ht, p_hr, models
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_plane_stage_equals_the_laws_contact_by_contact(threads):
+    """Spheres against a floor and a side wall of two materials: all three rolling models."""
+    rng = np.random.default_rng(5)
+    n = 400
+    rad = rng.uniform(0.0045, 0.0055, n)
+    pos = rng.uniform(0.0, 0.1, (n, 3))
+    # half the spheres within reach of the floor (z = 0) or the side wall (x = 0.1)
+    pos[: n // 4, 2] = rad[: n // 4] + rng.uniform(-0.001, 0.0012, n // 4)
+    pos[n // 4 : n // 2, 0] = 0.1 - rad[n // 4 : n // 2] + rng.uniform(-0.0012, 0.001, n // 4)
+    pos = np.ascontiguousarray(pos)
+    a, b = _materials()[0]
+    steel = C.Material("steel", density=7850.0, poisson_ratio=0.3, youngs_modulus=2e11)
+    rubber = C.Material("rubber", density=1100.0, poisson_ratio=0.45, youngs_modulus=1e7)
+    inter = {
+        (0, 2): C.Interaction(0.5, 0.5, rolling_friction=0.1, rolling_model="cdt"),
+        (1, 2): C.Interaction(0.6, 0.7, rolling_friction=0.2, rolling_model="epsd", rolling_damping=0.4),
+        (0, 3): C.Interaction(0.4, 0.3, rolling_friction=0.15, rolling_model="edem_standard"),
+        (1, 3): C.Interaction(0.8, 0.9, rolling_friction=0.05, rolling_model="cdt"),
+    }
+    tab = C.interaction_table([a, b, steel, rubber], inter)
+    mat = rng.integers(0, 2, n).astype(np.int64)
+    meff = np.array([a.density, b.density])[mat] * 4 / 3 * math.pi * rad**3
+    ieff = 0.4 * meff * rad**2
+    vel = rng.normal(0, 0.05, (n, 3))
+    omg = rng.normal(0, 20.0, (n, 3))
+    planes = [
+        (np.zeros(3), np.array([0.0, 0.0, 1.0]), 2, np.array([0.05, 0.05, 0.0])),
+        (np.array([0.1, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0]), 3, np.array([0.1, 0.0, 0.02])),
+    ]
+    P = len(planes)
+    p_point = np.ascontiguousarray([pl[0] for pl in planes])
+    p_normal = np.ascontiguousarray([pl[1] for pl in planes])
+    p_mat = np.array([pl[2] for pl in planes], dtype=np.int64)
+    p_ref = np.ascontiguousarray([pl[3] for pl in planes])
+    p_ht = rng.normal(0, 1e-4, (P, n, 3))
+    p_hr = rng.normal(0, 1e-7, (P, n, 3))
+    p_near = np.zeros(n, dtype=np.int64)
+    K.plane_near_flags(pos, rad, p_point, p_normal, 0.002, p_near, threads)
+    p_flag = p_near & rng.integers(0, 4, n)  # some contacts "touching at the last step"
+    dt = 1e-5
+    f_ref, t_ref, w_ref, ht_ref, hr_ref, models = _plane_reference(
+        pos, vel, omg, rad, mat, meff, ieff, planes, p_ht, p_hr, p_flag, tab, dt
+    )
+    assert models == {C.ROLL_CDT, C.ROLL_EDEM_STANDARD, C.ROLL_EPSD}
+    s_force = np.zeros((n, 3))
+    s_torque = np.zeros((n, 3))
+    wall_part = np.zeros((threads, P, 6))
+    ht_k, hr_k, flag_k = p_ht.copy(), p_hr.copy(), p_flag.copy()
+    c_n, ratio_t, mu_cdt, other, any_other = K.pair_tables(
+        tab["e_star"], tab["g_star"], tab["beta"], tab["mu_r"], tab["model"]
+    )
+    K.finish_forces(
+        pos, vel, omg, rad, mat, meff, ieff, np.zeros((threads, n, 3)), np.zeros((threads, n, 3)),
+        s_force, s_torque, p_point, p_normal, p_mat, p_ref, ht_k, hr_k, True, flag_k, p_near,
+        tab["e_star"], tab["g_star"], c_n, ratio_t, tab["mu_s"], tab["mu_r"], tab["eta_r"], tab["model"],
+        mu_cdt, other, any_other, dt, wall_part, threads, False, 1 / meff, 1 / ieff, np.zeros(3),
+        np.full((threads, 2), -1, np.int64), *K.pair_scratch(threads),
+    )
+    np.testing.assert_allclose(s_force, f_ref, rtol=0, atol=1e-12 * np.abs(f_ref).max())
+    np.testing.assert_allclose(s_torque, t_ref, rtol=0, atol=1e-12 * np.abs(t_ref).max())
+    np.testing.assert_allclose(wall_part.sum(0), w_ref, rtol=0, atol=1e-12 * np.abs(w_ref).max())
+    np.testing.assert_allclose(ht_k, ht_ref, rtol=0, atol=1e-12 * np.abs(ht_ref).max())
+    np.testing.assert_allclose(hr_k, hr_ref, rtol=0, atol=1e-12 * np.abs(hr_ref).max())
+    touching = np.array([[rad[i] - (pos[i] - pl[0]) @ pl[1] > 0 for pl in planes] for i in range(n)])
+    assert touching.sum() > 60
+    assert np.array_equal(flag_k, (touching * (1 << np.arange(P))).sum(1))

@@ -979,6 +979,56 @@ def wall_contact(
     return fx, fy, fz, tx, ty, tz
 
 
+@njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
+def _plane_block(X, Y, nw, dt):
+    """Hertz-Mindlin force and CDT torque of ``nw`` gathered sphere-plane contacts (vectorised).
+
+    Planes do not move; R* = R_i, m* = m_i, the contact point is at R_i - d/2 from the centre
+    (see :func:`wall_contact`). Columns: unit normal (3), overlap, R_i, v_i (3), w_i (3), m_i,
+    I_i, history (3), E*, G*, mu_s, c_n, ratio_t, CDT mu_r; results: force (3), torque (3),
+    new history (3), F_n, F_e.
+    """
+    for c0 in range(nw):
+        c = np.uint64(c0)
+        nx = X[c]
+        ny = X[_col(c, 1)]
+        nz = X[_col(c, 2)]
+        overlap = X[_col(c, 3)]
+        ri = X[_col(c, 4)]
+        oix = X[_col(c, 8)]
+        oiy = X[_col(c, 9)]
+        oiz = X[_col(c, 10)]
+        a = ri - 0.5 * overlap
+        wx = a * oix
+        wy = a * oiy
+        wz = a * oiz
+        vrx = X[_col(c, 5)] - (wy * nz - wz * ny)
+        vry = X[_col(c, 6)] - (wz * nx - wx * nz)
+        vrz = X[_col(c, 7)] - (wx * ny - wy * nx)
+        fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz = hertz_mindlin_law(
+            nx, ny, nz, vrx, vry, vrz, overlap, X[_col(c, 16)], X[_col(c, 17)], ri, X[_col(c, 11)],
+            X[_col(c, 19)], X[_col(c, 20)], X[_col(c, 18)], X[_col(c, 13)], X[_col(c, 14)],
+            X[_col(c, 15)], dt,
+        )
+        cx = ny * ftz - nz * fty
+        cy = nz * ftx - nx * ftz
+        cz = nx * fty - ny * ftx
+        rx, ry, rz = rolling_torque_cdt(
+            oix, oiy, oiz, nx, ny, nz, X[_col(c, 21)] * fe * ri, X[_col(c, 12)], 1.0, dt
+        )
+        Y[c] = fx
+        Y[_col(c, 1)] = fy
+        Y[_col(c, 2)] = fz
+        Y[_col(c, 3)] = rx - a * cx
+        Y[_col(c, 4)] = ry - a * cy
+        Y[_col(c, 5)] = rz - a * cz
+        Y[_col(c, 6)] = hx
+        Y[_col(c, 7)] = hy
+        Y[_col(c, 8)] = hz
+        Y[_col(c, 9)] = fn
+        Y[_col(c, 10)] = fe
+
+
 @njit(parallel=True, cache=True)
 def finish_forces(
     pos,
@@ -1009,6 +1059,9 @@ def finish_forces(
     t_mur,
     t_etar,
     t_model,
+    t_mucdt,
+    t_other,
+    any_other,
     dt,
     wall_part,
     T,
@@ -1017,11 +1070,16 @@ def finish_forces(
     invI,
     gravity,
     err,
+    xs,
+    ys,
+    idx,
 ):
     """Reduce the thread buffers (zeroing them) and add the plane contacts.
 
     Only the planes flagged in ``p_near[i]`` (within reach at the last neighbour build, see
     :func:`plane_near_flags`) or in ``p_flag[i]`` (touching at the last step) are tested.
+    Spheres are taken in blocks whose plane contacts are gathered into the scratch of
+    :func:`pair_forces` and computed in one vectorised loop (:func:`_plane_block`).
 
     ``wall_part`` (T, P, 6) receives each chunk's force and torque ON each plane
     (about its reference point), reduced by the caller in a fixed order. With ``kick``
@@ -1035,104 +1093,140 @@ def finish_forces(
         for p in range(P):
             for c in range(6):
                 wall_part[t, p, c] = 0.0
-        for i0 in range((n * t) // T, (n * (t + 1)) // T):
-            # unsigned indices: no negative-index wraparound in the hot loop
-            i = np.uint64(i0)
-            fx = 0.0
-            fy = 0.0
-            fz = 0.0
-            tx = 0.0
-            ty = 0.0
-            tz = 0.0
-            for u0 in range(T):
-                u = np.uint64(u0)
-                fx += fbuf[u, i, 0]
-                fy += fbuf[u, i, 1]
-                fz += fbuf[u, i, 2]
-                tx += tbuf[u, i, 0]
-                ty += tbuf[u, i, 1]
-                tz += tbuf[u, i, 2]
-                fbuf[u, i, 0] = 0.0
-                fbuf[u, i, 1] = 0.0
-                fbuf[u, i, 2] = 0.0
-                tbuf[u, i, 0] = 0.0
-                tbuf[u, i, 1] = 0.0
-                tbuf[u, i, 2] = 0.0
-            ri = rad[i]
-            bits = p_flag[i]
-            near = p_near[i] | bits
-            for p in range(P if near != 0 else 0):
-                bit = np.int64(1) << p
-                if (near & bit) == 0:
-                    continue
-                nx = p_normal[p, 0]
-                ny = p_normal[p, 1]
-                nz = p_normal[p, 2]
-                h = (
-                    (pos[i, 0] - p_point[p, 0]) * nx
-                    + (pos[i, 1] - p_point[p, 1]) * ny
-                    + (pos[i, 2] - p_point[p, 2]) * nz
-                )
-                overlap = ri - h
-                if overlap <= 0.0:
-                    # contact ended (or never was): clear the history only if it was set
-                    if bits & bit:
-                        p_ht[p, i, 0] = 0.0
-                        p_ht[p, i, 1] = 0.0
-                        p_ht[p, i, 2] = 0.0
-                        if use_p_hr:
-                            p_hr[p, i, 0] = 0.0
-                            p_hr[p, i, 1] = 0.0
-                            p_hr[p, i, 2] = 0.0
-                        bits &= ~bit
-                    continue
-                bits |= bit
-                mi = mat[i]
-                mw = p_mat[p]
-                cfx, cfy, cfz, ctx, cty, ctz = wall_contact(
-                    p_ht,
-                    p_hr,
-                    p,
-                    i,
-                    pos[i, 0],
-                    pos[i, 1],
-                    pos[i, 2],
-                    nx,
-                    ny,
-                    nz,
-                    overlap,
-                    ri,
-                    vel[i, 0],
-                    vel[i, 1],
-                    vel[i, 2],
-                    omg[i, 0],
-                    omg[i, 1],
-                    omg[i, 2],
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    0.0,
-                    meff[i],
-                    ieff[i],
-                    t_estar[mi, mw],
-                    t_gstar[mi, mw],
-                    t_cn[mi, mw],
-                    t_gt[mi, mw],
-                    t_mus[mi, mw],
-                    t_mur[mi, mw],
-                    t_etar[mi, mw],
-                    t_model[mi, mw],
-                    dt,
-                )
-                fx += cfx
-                fy += cfy
-                fz += cfz
-                tx += ctx
-                ty += cty
-                tz += ctz
+        X = xs[t]
+        Y = ys[t]
+        I = idx[t]
+        b0 = (n * t) // T
+        i_end = (n * (t + 1)) // T
+        while b0 < i_end:
+            # spheres b0 .. b1: forces from the pair buffers, plane contacts gathered
+            nw = 0
+            b1 = b0
+            while b1 < i_end and nw + P <= PAIR_BLOCK:
+                # unsigned indices: no negative-index wraparound in the hot loop
+                i = np.uint64(b1)
+                fx = 0.0
+                fy = 0.0
+                fz = 0.0
+                tx = 0.0
+                ty = 0.0
+                tz = 0.0
+                for u0 in range(T):
+                    u = np.uint64(u0)
+                    fx += fbuf[u, i, 0]
+                    fy += fbuf[u, i, 1]
+                    fz += fbuf[u, i, 2]
+                    tx += tbuf[u, i, 0]
+                    ty += tbuf[u, i, 1]
+                    tz += tbuf[u, i, 2]
+                    fbuf[u, i, 0] = 0.0
+                    fbuf[u, i, 1] = 0.0
+                    fbuf[u, i, 2] = 0.0
+                    tbuf[u, i, 0] = 0.0
+                    tbuf[u, i, 1] = 0.0
+                    tbuf[u, i, 2] = 0.0
+                s_force[i, 0] = fx
+                s_force[i, 1] = fy
+                s_force[i, 2] = fz
+                s_torque[i, 0] = tx
+                s_torque[i, 1] = ty
+                s_torque[i, 2] = tz
+                bits = p_flag[i]
+                near = p_near[i] | bits
+                for p in range(P if near != 0 else 0):
+                    bit = np.int64(1) << p
+                    if (near & bit) == 0:
+                        continue
+                    nx = p_normal[p, 0]
+                    ny = p_normal[p, 1]
+                    nz = p_normal[p, 2]
+                    h = (
+                        (pos[i, 0] - p_point[p, 0]) * nx
+                        + (pos[i, 1] - p_point[p, 1]) * ny
+                        + (pos[i, 2] - p_point[p, 2]) * nz
+                    )
+                    overlap = rad[i] - h
+                    if overlap <= 0.0:
+                        # contact ended (or never was): clear the history only if it was set
+                        if bits & bit:
+                            p_ht[p, i, 0] = 0.0
+                            p_ht[p, i, 1] = 0.0
+                            p_ht[p, i, 2] = 0.0
+                            if use_p_hr:
+                                p_hr[p, i, 0] = 0.0
+                                p_hr[p, i, 1] = 0.0
+                                p_hr[p, i, 2] = 0.0
+                            bits &= ~bit
+                        continue
+                    bits |= bit
+                    mi = mat[i]
+                    mw = p_mat[p]
+                    c = np.uint64(nw)
+                    X[c] = nx
+                    X[_col(c, 1)] = ny
+                    X[_col(c, 2)] = nz
+                    X[_col(c, 3)] = overlap
+                    X[_col(c, 4)] = rad[i]
+                    X[_col(c, 5)] = vel[i, 0]
+                    X[_col(c, 6)] = vel[i, 1]
+                    X[_col(c, 7)] = vel[i, 2]
+                    X[_col(c, 8)] = omg[i, 0]
+                    X[_col(c, 9)] = omg[i, 1]
+                    X[_col(c, 10)] = omg[i, 2]
+                    X[_col(c, 11)] = meff[i]
+                    X[_col(c, 12)] = ieff[i]
+                    X[_col(c, 13)] = p_ht[p, i, 0]
+                    X[_col(c, 14)] = p_ht[p, i, 1]
+                    X[_col(c, 15)] = p_ht[p, i, 2]
+                    X[_col(c, 16)] = t_estar[mi, mw]
+                    X[_col(c, 17)] = t_gstar[mi, mw]
+                    X[_col(c, 18)] = t_mus[mi, mw]
+                    X[_col(c, 19)] = t_cn[mi, mw]
+                    X[_col(c, 20)] = t_gt[mi, mw]
+                    X[_col(c, 21)] = t_mucdt[mi, mw]
+                    I[c] = i
+                    I[_col(c, 1)] = p
+                    nw += 1
+                p_flag[i] = bits
+                b1 += 1
+            _plane_block(X, Y, nw, dt)
+            for c0 in range(nw):
+                c = np.uint64(c0)
+                i = I[c]
+                p = np.int64(I[_col(c, 1)])
+                cfx = Y[c]
+                cfy = Y[_col(c, 1)]
+                cfz = Y[_col(c, 2)]
+                ctx = Y[_col(c, 3)]
+                cty = Y[_col(c, 4)]
+                ctz = Y[_col(c, 5)]
+                p_ht[p, i, 0] = Y[_col(c, 6)]
+                p_ht[p, i, 1] = Y[_col(c, 7)]
+                p_ht[p, i, 2] = Y[_col(c, 8)]
+                nx = X[c]
+                ny = X[_col(c, 1)]
+                nz = X[_col(c, 2)]
+                overlap = X[_col(c, 3)]
+                if any_other:
+                    mi = mat[i]
+                    mw = p_mat[p]
+                    if t_other[mi, mw]:
+                        rx, ry, rz = _other_rolling_wall(
+                            p_hr, p, i, nx, ny, nz, overlap, rad[i], omg[i, 0], omg[i, 1], omg[i, 2],
+                            meff[i], ieff[i], Y[_col(c, 9)], Y[_col(c, 10)], t_model[mi, mw],
+                            t_mur[mi, mw], t_etar[mi, mw], dt,
+                        )
+                        ctx += rx
+                        cty += ry
+                        ctz += rz
+                s_force[i, 0] += cfx
+                s_force[i, 1] += cfy
+                s_force[i, 2] += cfz
+                s_torque[i, 0] += ctx
+                s_torque[i, 1] += cty
+                s_torque[i, 2] += ctz
                 # reaction on the plane at the contact point, torque about its reference point
+                h = rad[i] - overlap
                 qx = pos[i, 0] - h * nx - p_ref[p, 0]
                 qy = pos[i, 1] - h * ny - p_ref[p, 1]
                 qz = pos[i, 2] - h * nz - p_ref[p, 2]
@@ -1142,26 +1236,38 @@ def finish_forces(
                 wall_part[t, p, 3] -= qy * cfz - qz * cfy
                 wall_part[t, p, 4] -= qz * cfx - qx * cfz
                 wall_part[t, p, 5] -= qx * cfy - qy * cfx
-            p_flag[i] = bits
-            s_force[i, 0] = fx
-            s_force[i, 1] = fy
-            s_force[i, 2] = fz
-            s_torque[i, 0] = tx
-            s_torque[i, 1] = ty
-            s_torque[i, 2] = tz
             if kick:
-                im = invm[i]
-                ii = invI[i]
-                vel[i, 0] += half_dt * (fx * im + gravity[0])
-                vel[i, 1] += half_dt * (fy * im + gravity[1])
-                vel[i, 2] += half_dt * (fz * im + gravity[2])
-                omg[i, 0] += half_dt * tx * ii
-                omg[i, 1] += half_dt * ty * ii
-                omg[i, 2] += half_dt * tz * ii
-                if not math.isfinite(vel[i, 0] + vel[i, 1] + vel[i, 2] + omg[i, 0] + omg[i, 1] + omg[i, 2]):
-                    if err[t, 0] < 0:
-                        err[t, 0] = i0
-                        err[t, 1] = ERR_NONFINITE
+                for i0 in range(b0, b1):
+                    i = np.uint64(i0)
+                    im = invm[i]
+                    ii = invI[i]
+                    vel[i, 0] += half_dt * (s_force[i, 0] * im + gravity[0])
+                    vel[i, 1] += half_dt * (s_force[i, 1] * im + gravity[1])
+                    vel[i, 2] += half_dt * (s_force[i, 2] * im + gravity[2])
+                    omg[i, 0] += half_dt * s_torque[i, 0] * ii
+                    omg[i, 1] += half_dt * s_torque[i, 1] * ii
+                    omg[i, 2] += half_dt * s_torque[i, 2] * ii
+                    if not math.isfinite(
+                        vel[i, 0] + vel[i, 1] + vel[i, 2] + omg[i, 0] + omg[i, 1] + omg[i, 2]
+                    ):
+                        if err[t, 0] < 0:
+                            err[t, 0] = i0
+                            err[t, 1] = ERR_NONFINITE
+            b0 = b1
+
+
+@njit(cache=True)
+def _other_rolling_wall(
+    p_hr, p, i, nx, ny, nz, overlap, ri, wx, wy, wz, m_i, i_i, fn, fe, model, mu_r, eta_r, dt
+):
+    """EDEM-standard or epsd rolling torque of a sphere on a (resting) plane [N m]."""
+    if model == ROLL_EDEM_STANDARD:
+        return rolling_torque_constant(wx, wy, wz, mu_r * abs(fn) * (ri - 0.5 * overlap), i_i, dt)
+    wn = wx * nx + wy * ny + wz * nz
+    return rolling_torque_epsd(
+        p_hr[p, i], nx, ny, nz, wx - wn * nx, wy - wn * ny, wz - wn * nz, fe / overlap, fe, ri, mu_r,
+        eta_r, 1.4 * m_i * ri * ri, dt,
+    )
 
 
 @njit(parallel=True, cache=True)
@@ -1768,6 +1874,9 @@ def run_chunk(
             t_mur,
             t_etar,
             t_model,
+            t_mucdt,
+            t_other,
+            any_other,
             dt,
             wall_part,
             T,
@@ -1776,6 +1885,9 @@ def run_chunk(
             s_invI,
             gravity,
             err,
+            pair_in,
+            pair_out,
+            pair_idx,
         )
         M = mesh_mat.shape[0]
         if M > 0:
