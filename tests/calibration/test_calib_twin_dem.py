@@ -12,7 +12,7 @@ see ``virtual_tests``): its seed-to-seed scatter at this size is 0.35-0.45 deg
 pile. Every DEM run uses one thread (``threads=1``), so the result is bit-identical on any
 machine; the jobs go through the sweep runner with two local processes.
 
-Margins: replay -0.482 deg (engine aeb0c88, 8 runs) and +0.081 deg (engine 4815a7c, 15 runs)
+Margins: replay -0.482 deg (engine aeb0c88, 8 runs) and +0.015 deg (engine 98a9fa6, 11 runs)
 against the 0.5 deg tolerance. At that scatter the replay check holds with a probability of
 about 60 % per realization, so an engine change that alters the trajectories may make this
 test fail without any calibration defect; the seeds (100 / 0 / 200) were not tuned.
