@@ -552,11 +552,16 @@ def _col(c, f):
 @njit(cache=True)
 def pair_scratch(T):
     """Per-thread scratch of :func:`pair_forces`: gathered inputs, results, (i, j, slot) of the
-    contacts and the slots out of contact."""
+    contacts and the slots out of contact, and the sphere range each thread's force buffer
+    was written in (initially everything)."""
+    touched = np.empty((T, 2), dtype=np.int64)
+    touched[:, 0] = 0
+    touched[:, 1] = np.iinfo(np.int64).max
     return (
         np.zeros((T, PAIR_IN * PAIR_BLOCK)),
         np.zeros((T, PAIR_OUT * PAIR_BLOCK)),
         np.zeros((T, 4 * PAIR_BLOCK), dtype=np.uint64),
+        touched,
     )
 
 
@@ -816,13 +821,16 @@ def pair_forces(
     xs,
     ys,
     idx,
+    touched,
 ):
     """Sphere-sphere Hertz-Mindlin contacts over the half list into per-thread buffers.
 
     Buffers ``fbuf``/``tbuf`` (T, n, 3) must be zero on entry (``finish_forces`` zeroes them).
     A pair that is no longer overlapping has its history reset. ``t_cn``... ``any_other``
     come from :func:`pair_tables`, ``xs, ys, idx`` from :func:`pair_scratch`. Thread t
-    walks rows ``bounds[t]`` .. ``bounds[t+1]`` in blocks (see PAIR_BLOCK).
+    walks rows ``bounds[t]`` .. ``bounds[t+1]`` in blocks (see PAIR_BLOCK) and records in
+    ``touched[t]`` the lowest and highest sphere index its buffer received (spatially sorted
+    spheres keep that range near the thread's rows), so ``finish_forces`` reads only there.
     """
     for t in prange(T):
         fb = fbuf[t]
@@ -833,6 +841,8 @@ def pair_forces(
         row_stop = bounds[t + 1]
         i = bounds[t]
         k = off[i]
+        lo = np.uint64(fb.shape[0])
+        hi = np.uint64(0)
         while i < row_stop:
             nct, i, k = _gather_block(
                 pos, vel, omg, rad, mat, meff, ieff, off, nb_j, ht, periodic, length, inv_length,
@@ -869,6 +879,8 @@ def pair_forces(
                         tjx += rjx
                         tjy += rjy
                         tjz += rjz
+                lo = min(lo, ii, j)
+                hi = max(hi, ii, j)
                 fb[ii, 0] += fx
                 fb[ii, 1] += fy
                 fb[ii, 2] += fz
@@ -881,6 +893,8 @@ def pair_forces(
                 tb[j, 0] += tjx
                 tb[j, 1] += tjy
                 tb[j, 2] += tjz
+        touched[t, 0] = np.int64(lo)
+        touched[t, 1] = np.int64(hi)
 
 
 @njit(cache=True)
@@ -1073,13 +1087,15 @@ def finish_forces(
     xs,
     ys,
     idx,
+    touched,
 ):
     """Reduce the thread buffers (zeroing them) and add the plane contacts.
 
     Only the planes flagged in ``p_near[i]`` (within reach at the last neighbour build, see
     :func:`plane_near_flags`) or in ``p_flag[i]`` (touching at the last step) are tested.
     Spheres are taken in blocks whose plane contacts are gathered into the scratch of
-    :func:`pair_forces` and computed in one vectorised loop (:func:`_plane_block`).
+    :func:`pair_forces` and computed in one vectorised loop (:func:`_plane_block`). Thread
+    u's buffer is read only in the range ``touched[u]`` that :func:`pair_forces` wrote.
 
     ``wall_part`` (T, P, 6) receives each chunk's force and torque ON each plane
     (about its reference point), reduced by the caller in a fixed order. With ``kick``
@@ -1112,6 +1128,8 @@ def finish_forces(
                 ty = 0.0
                 tz = 0.0
                 for u0 in range(T):
+                    if b1 < touched[u0, 0] or b1 > touched[u0, 1]:
+                        continue
                     u = np.uint64(u0)
                     fx += fbuf[u, i, 0]
                     fy += fbuf[u, i, 1]
@@ -1677,7 +1695,7 @@ def run_chunk(
     md_scratch = np.empty(T)
     p_near = np.zeros(s_pos.shape[0], dtype=np.int64)
     t_cn, t_gt, t_mucdt, t_other, any_other = pair_tables(t_estar, t_gstar, t_beta, t_mur, t_model)
-    pair_in, pair_out, pair_idx = pair_scratch(T)
+    pair_in, pair_out, pair_idx, pair_touched = pair_scratch(T)
     if P > 0:
         plane_near_flags(s_pos, s_rad, p_point, p_normal, skin, p_near, T)
     for s in range(nsteps):
@@ -1841,6 +1859,7 @@ def run_chunk(
             pair_in,
             pair_out,
             pair_idx,
+            pair_touched,
         )
         kick_fused = (not rigid) and mesh_mat.shape[0] == 0
         for t in range(T):
@@ -1888,6 +1907,7 @@ def run_chunk(
             pair_in,
             pair_out,
             pair_idx,
+            pair_touched,
         )
         M = mesh_mat.shape[0]
         if M > 0:
