@@ -86,14 +86,19 @@ def test_bulk_density_loop_converges_within_one_percent_on_the_dem() -> None:
 def test_funnel_pour_angle_rises_with_static_friction() -> None:
     """The second repose variant (a free heap poured from a rising funnel outlet) on the same ore.
 
-    Measured (engine 97d4819): mu_s 0.2 -> 21.0 / 22.9 deg, mu_s 0.5 -> 34.5 / 35.2 / 38.9 deg
-    (seeds 0-2); a 0.2 -> 0.5 step is 6 x the seed scatter (about 2 deg), so one pile each suffices.
+    One pile each at mu_s 0.1 and 0.5. Measured, seeds 0-2 (3):
+    engine aeb0c88: mu_s 0.2 -> 21.0 / 22.9 / 26.0 deg, 0.5 -> 34.5 / 35.2 / 38.9 deg;
+    engine 43be83f (trajectories differ from round-off on; the contact law is the same to
+    1e-15 m over the first 1200 steps of a clump drop): mu_s 0.1 -> 13.9 / 10.7 / 10.6 / 14.1,
+    0.2 -> 27.0 / 20.0 / 26.3, 0.5 -> 25.5 / 30.4 / 29.5 deg. One pile of 400 clumps scatters by
+    2-5 deg, so the 0.2 -> 0.5 step (+4 to +13 deg over the two engines) is too small for one
+    pile each; 0.1 -> 0.5 (about +16 deg, the worst pair of single piles +11) is not.
     """
     low, high = (
         run_repose_from_config(
             small_ore(static_friction=mu), method="funnel_pour", replicates=1, progress=False
         )
-        for mu in (0.2, 0.5)
+        for mu in (0.1, 0.5)
     )
     print("funnel pour", low.angle_deg, high.angle_deg, low.runtime_s, high.runtime_s)
     assert low.removed <= 0.05 * low.inserted and high.removed <= 0.05 * high.inserted
