@@ -970,23 +970,15 @@ def wall_contact(
     ty = -a * cy
     tz = -a * cz
     if mu_r > 0.0:
-        if model == ROLL_EDEM_STANDARD:
-            rx, ry, rz = rolling_torque_constant(wix, wiy, wiz, mu_r * abs(fn) * a, i_i, dt)
+        if model == ROLL_CDT:
+            rx, ry, rz = rolling_torque_cdt(
+                wix - wwx, wiy - wwy, wiz - wwz, nx, ny, nz, mu_r * fe * ri, i_i, 1.0, dt
+            )
         else:
-            wrx = wix - wwx
-            wry = wiy - wwy
-            wrz = wiz - wwz
-            if model == ROLL_CDT:
-                rx, ry, rz = rolling_torque_cdt(wrx, wry, wrz, nx, ny, nz, mu_r * fe * ri, i_i, 1.0, dt)
-            else:
-                wn = wrx * nx + wry * ny + wrz * nz
-                wrx -= wn * nx
-                wry -= wn * ny
-                wrz -= wn * nz
-                i_r = 1.4 * m_i * ri * ri
-                rx, ry, rz = rolling_torque_epsd(
-                    hr3[ha, hb], nx, ny, nz, wrx, wry, wrz, kn, fe, ri, mu_r, eta_r, i_r, dt
-                )
+            rx, ry, rz = _other_rolling_wall(
+                hr3, ha, hb, nx, ny, nz, overlap, ri, wix, wiy, wiz, wix - wwx, wiy - wwy, wiz - wwz,
+                m_i, i_i, fn, fe, kn, model, mu_r, eta_r, dt,
+            )
         tx += rx
         ty += ry
         tz += rz
@@ -1000,7 +992,7 @@ def _plane_block(X, Y, nw, dt):
     Planes do not move; R* = R_i, m* = m_i, the contact point is at R_i - d/2 from the centre
     (see :func:`wall_contact`). Columns: unit normal (3), overlap, R_i, v_i (3), w_i (3), m_i,
     I_i, history (3), E*, G*, mu_s, c_n, ratio_t, CDT mu_r; results: force (3), torque (3),
-    new history (3), F_n, F_e.
+    new history (3), F_n, F_e, k_n.
     """
     for c0 in range(nw):
         c = np.uint64(c0)
@@ -1041,6 +1033,7 @@ def _plane_block(X, Y, nw, dt):
         Y[_col(c, 8)] = hz
         Y[_col(c, 9)] = fn
         Y[_col(c, 10)] = fe
+        Y[_col(c, 11)] = kn
 
 
 @njit(parallel=True, cache=True)
@@ -1229,10 +1222,12 @@ def finish_forces(
                     mi = mat[i]
                     mw = p_mat[p]
                     if t_other[mi, mw]:
+                        # planes rest: the spin relative to the wall is the sphere's own
                         rx, ry, rz = _other_rolling_wall(
                             p_hr, p, i, nx, ny, nz, overlap, rad[i], omg[i, 0], omg[i, 1], omg[i, 2],
-                            meff[i], ieff[i], Y[_col(c, 9)], Y[_col(c, 10)], t_model[mi, mw],
-                            t_mur[mi, mw], t_etar[mi, mw], dt,
+                            omg[i, 0], omg[i, 1], omg[i, 2], meff[i], ieff[i], Y[_col(c, 9)],
+                            Y[_col(c, 10)], Y[_col(c, 11)], t_model[mi, mw], t_mur[mi, mw],
+                            t_etar[mi, mw], dt,
                         )
                         ctx += rx
                         cty += ry
@@ -1255,36 +1250,27 @@ def finish_forces(
                 wall_part[t, p, 4] -= qz * cfx - qx * cfz
                 wall_part[t, p, 5] -= qx * cfy - qy * cfx
             if kick:
-                for i0 in range(b0, b1):
-                    i = np.uint64(i0)
-                    im = invm[i]
-                    ii = invI[i]
-                    vel[i, 0] += half_dt * (s_force[i, 0] * im + gravity[0])
-                    vel[i, 1] += half_dt * (s_force[i, 1] * im + gravity[1])
-                    vel[i, 2] += half_dt * (s_force[i, 2] * im + gravity[2])
-                    omg[i, 0] += half_dt * s_torque[i, 0] * ii
-                    omg[i, 1] += half_dt * s_torque[i, 1] * ii
-                    omg[i, 2] += half_dt * s_torque[i, 2] * ii
-                    if not math.isfinite(
-                        vel[i, 0] + vel[i, 1] + vel[i, 2] + omg[i, 0] + omg[i, 1] + omg[i, 2]
-                    ):
-                        if err[t, 0] < 0:
-                            err[t, 0] = i0
-                            err[t, 1] = ERR_NONFINITE
+                _half_kick(b0, b1, vel, omg, invm, invI, s_force, s_torque, gravity, half_dt, err, t)
             b0 = b1
 
 
 @njit(cache=True)
 def _other_rolling_wall(
-    p_hr, p, i, nx, ny, nz, overlap, ri, wx, wy, wz, m_i, i_i, fn, fe, model, mu_r, eta_r, dt
+    hr3, ha, hb, nx, ny, nz, overlap, ri, wx, wy, wz, wrx, wry, wrz, m_i, i_i, fn, fe, kn, model, mu_r,
+    eta_r, dt,
 ):
-    """EDEM-standard or epsd rolling torque of a sphere on a (resting) plane [N m]."""
+    """EDEM-standard or epsd rolling torque of a sphere on a wall [N m].
+
+    ``w`` is the sphere's own spin (EDEM standard), ``wr`` its spin relative to the wall
+    (epsd, whose spring torque ``hr3[ha, hb]`` is updated in place); ``fn``, ``fe`` [N] and
+    ``kn`` [N/m] come from the Hertz-Mindlin law of the contact.
+    """
     if model == ROLL_EDEM_STANDARD:
         return rolling_torque_constant(wx, wy, wz, mu_r * abs(fn) * (ri - 0.5 * overlap), i_i, dt)
-    wn = wx * nx + wy * ny + wz * nz
+    wn = wrx * nx + wry * ny + wrz * nz
     return rolling_torque_epsd(
-        p_hr[p, i], nx, ny, nz, wx - wn * nx, wy - wn * ny, wz - wn * nz, fe / overlap, fe, ri, mu_r,
-        eta_r, 1.4 * m_i * ri * ri, dt,
+        hr3[ha, hb], nx, ny, nz, wrx - wn * nx, wry - wn * ny, wrz - wn * nz, kn, fe, ri, mu_r, eta_r,
+        1.4 * m_i * ri * ri, dt,
     )
 
 
@@ -1363,22 +1349,34 @@ def kick_drift_spheres(pos, vel, omg, rad, invm, invI, s_force, s_torque, gravit
         md[t] = m2
 
 
+@njit(cache=True)
+def _half_kick(i_start, i_end, vel, omg, invm, invI, s_force, s_torque, gravity, h, err, t):
+    """Half kick ``h`` [s] of spheres i_start .. i_end; the first non-finite one goes to ``err[t]``."""
+    for i0 in range(i_start, i_end):
+        i = np.uint64(i0)
+        im = invm[i]
+        ii = invI[i]
+        vel[i, 0] += h * (s_force[i, 0] * im + gravity[0])
+        vel[i, 1] += h * (s_force[i, 1] * im + gravity[1])
+        vel[i, 2] += h * (s_force[i, 2] * im + gravity[2])
+        omg[i, 0] += h * s_torque[i, 0] * ii
+        omg[i, 1] += h * s_torque[i, 1] * ii
+        omg[i, 2] += h * s_torque[i, 2] * ii
+        s = vel[i, 0] + vel[i, 1] + vel[i, 2] + omg[i, 0] + omg[i, 1] + omg[i, 2]
+        if not math.isfinite(s) and err[t, 0] < 0:
+            err[t, 0] = i0
+            err[t, 1] = ERR_NONFINITE
+
+
 @njit(parallel=True, cache=True)
 def kick_spheres(vel, omg, invm, invI, s_force, s_torque, gravity, dt, err, T):
     """Second half kick of velocity Verlet; flags non-finite velocities."""
     n = vel.shape[0]
-    h = 0.5 * dt
     for t in prange(T):
-        for i in range((n * t) // T, (n * (t + 1)) // T):
-            im = invm[i]
-            ii = invI[i]
-            for a in range(3):
-                vel[i, a] += h * (s_force[i, a] * im + gravity[a])
-                omg[i, a] += h * s_torque[i, a] * ii
-            s = vel[i, 0] + vel[i, 1] + vel[i, 2] + omg[i, 0] + omg[i, 1] + omg[i, 2]
-            if not math.isfinite(s) and err[t, 0] < 0:
-                err[t, 0] = i
-                err[t, 1] = ERR_NONFINITE
+        _half_kick(
+            (n * t) // T, (n * (t + 1)) // T, vel, omg, invm, invI, s_force, s_torque, gravity, 0.5 * dt,
+            err, t,
+        )
 
 
 @njit(parallel=True, cache=True)
