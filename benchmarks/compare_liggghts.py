@@ -135,6 +135,7 @@ def main(argv: list[str] | None = None) -> int:
 
     # 2. interleaved timings
     rates: dict[str, list[float]] = {}
+    layer = None  # numba threading layer of our timed runs
     for rep in range(a.repeats):
         for c in a.cores:
             for stretch in ("A", "B"):
@@ -146,6 +147,7 @@ def main(argv: list[str] | None = None) -> int:
                          else ["--stretch", "B", "--from-settled", str(ours_h5)])
                 res = run_ours(["--steps", str(a.steps), "--threads", str(c), *extra])
                 r_o = res["fall_particle_steps_per_s" if stretch == "A" else "bed_particle_steps_per_s"]
+                layer = res.get("threading_layer")
                 rates.setdefault(f"wheelloader_{stretch}_{c}", []).append(r_o)
                 log(f"repeat {rep} cores {c} stretch {stretch}: LIGGGHTS {r_l:.3g}, ours {r_o:.3g} "
                     f"particle-steps/s (ratio {r_o / r_l:.2f})")
@@ -158,7 +160,8 @@ def main(argv: list[str] | None = None) -> int:
                           "wheelloader_particle_steps_per_s": om, "ratio": om / lm,
                           "samples": len(rates[f"liggghts_{stretch}_{c}"])})
     out = {"bed": bed, "timings": table, "raw_rates": rates, "steps": a.steps, "settle_steps": a.settle_steps,
-           "wheelloader_warm_up_s": ours_prep.get("warm_up_s")}
+           "wheelloader_warm_up_s": ours_prep.get("warm_up_s"),
+           "wheelloader_threading_layer": layer}
     if a.json:
         print(json.dumps(out, indent=2))
     else:

@@ -127,6 +127,7 @@ def run(steps: int = 20000, settle_steps: int = 100000, threads: int | None = No
     out: dict[str, Any] = {"threads": threads_used, "steps": steps, "settle_steps": settle_steps,
                            "dt_s": DT, "n_spheres": None}
     out["warm_up_s"] = warm_up(threads_used)
+    out["threading_layer"] = numba.threading_layer()  # omp unless the environment says otherwise
     log(f"warm-up (compile or cache load) {out['warm_up_s']:.1f} s")
     sim = None
     if from_settled is not None and str(from_settled).endswith(".data"):

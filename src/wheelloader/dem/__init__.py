@@ -15,7 +15,10 @@ from __future__ import annotations
 
 import importlib
 
+from ._threading import prefer_openmp
 from .contact import Interaction, Material
+
+prefer_openmp()  # before any kernel launches: see _threading.py
 
 __all__ = ["Material", "Interaction"]
 
