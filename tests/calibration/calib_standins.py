@@ -63,3 +63,16 @@ def repose_standin(params: dict) -> dict:
     if noise:
         angle += noise * np.random.default_rng(int(params.get("seed", 0))).standard_normal()
     return {"repose_angle_deg": angle, "bulk_density_kg_m3": 1900.0 - 150.0 * mu_s - 80.0 * mu_r}
+
+
+def noisy_repose_standin(params: dict) -> dict:
+    """:func:`repose_standin` + ``noise_deg`` x N(0, 1) drawn from (parameters, seed).
+
+    Unlike ``repose_standin``'s noise (one draw per seed, shared by every point), each
+    point and seed gets its own draw, as a DEM run does; the same point and seed repeat it.
+    """
+    out = repose_standin({k: v for k, v in params.items() if k != "noise_deg"})
+    key = [int(round(float(params[f]) * 1e9)) for f in ("restitution", "static_friction", "rolling_friction")]
+    rng = np.random.default_rng([*key, int(params.get("seed", 0))])
+    out["repose_angle_deg"] += float(params.get("noise_deg", 0.0)) * float(rng.standard_normal())
+    return out

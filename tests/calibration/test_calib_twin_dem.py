@@ -7,16 +7,16 @@ known parameters must lie inside the reported consistent set.
 
 The repose test is the low-noise slice geometry ``slice_pedestal_pour`` (a ridge poured onto a
 raised strip in a slice periodic along the ridge; the fixed-base angle of the retained ridge,
-see ``virtual_tests``): its seed-to-seed scatter at this size is 0.35-0.45 deg
-(docs/validation-calibration.md, section 5.1b), against 1.3-1.7 deg for one lifted-cylinder
-pile. Every DEM run uses one thread (``threads=1``), so the result does not depend on the
-core count; the jobs go through the sweep runner with two local processes.
-
-Margins: replay -0.482 deg (engine aeb0c88, 8 runs) and +0.015 deg (engine 98a9fa6, 11 runs)
-against the 0.5 deg tolerance. At that scatter the replay check holds with a probability of
-about 60 % per realization, so the replay is gated at 0.5 deg plus two standard deviations of
-the difference of two evaluations (1.5 deg), and the 0.5 deg result is recorded, not gated;
-the seeds (100 / 0 / 200) were not tuned.
+see ``virtual_tests``), here with a 12-diameter period (6000 spheres poured). Its
+seed-to-seed scatter is 0.23 deg (8 seeds; 0.35 deg at the 6-diameter period the test used
+before, docs/validation-calibration.md 5.1b). The replay differs from the target by the
+calibration's own error plus the scatter of two evaluations, so the scatter decides whether a
+0.5 deg gate is fair: a Monte-Carlo of this calibrator on a synthetic response with the same
+scatter (docs/validation-calibration.md 5.2) passes 0.5 deg in 98 % of 60 trials at 0.23 deg
+(with the GP's noise floor and the verification run at the GP inversion), 67 % at 0.35 deg.
+Every DEM run uses one thread (``threads=1``), so the result does not depend on the core
+count; the jobs go through the sweep runner with two local processes. The seeds
+(100 / 0 / 200) were not tuned.
 """
 
 from __future__ import annotations
@@ -38,15 +38,16 @@ TARGET_SEED = 100  # the "measurement"
 CALIBRATION_SEED = 0  # every calibration run (and the Latin hypercube)
 REPLAY_SEED = 200  # the independent check
 # seed-to-seed standard deviation of one slice evaluation at this size (validation-calibration 5.1b)
-SLICE_SCATTER_DEG = 0.35
+SLICE_SCATTER_DEG = 0.23
 
 
 def slice_material():
-    """The soft spheres in the slice pour: 3000 spheres poured, 6 d period, 4 s simulated at most."""
+    """The soft spheres in the slice pour: 6000 spheres poured, 12 d period, 4 s simulated at most."""
     cfg = load_bulk_material(SOFT)
     data = cfg.model_dump()
     data["repose_test"].update(
-        method="slice_pedestal_pour", count=3000, slice_length_diameters=6.0, rest_time_s=0.25, max_time_s=4.0
+        method="slice_pedestal_pour", count=6000, slice_length_diameters=12.0, rest_time_s=0.25,
+        max_time_s=4.0,
     )
     return type(cfg).model_validate(data)
 
@@ -66,6 +67,7 @@ def test_twin_experiment_on_the_dem(tmp_path: Path) -> None:
         tolerances={"repose_angle_deg": 0.5},
         fixed_params=fixed,
         seed=CALIBRATION_SEED,
+        seed_scatter={"repose_angle_deg": SLICE_SCATTER_DEG},
         store=tmp_path / "store",
         workers=2,
         progress=False,
@@ -81,13 +83,7 @@ def test_twin_experiment_on_the_dem(tmp_path: Path) -> None:
     )
     assert result.dem_runs <= 16
     assert result.converged
-    # Issue 6 asks for 0.5 deg; met on the development machine (+0.015 deg, docs/validation-
-    # calibration.md 5.2). At the measured single-evaluation scatter (0.35 deg) the difference
-    # of two independent evaluations scatters by sqrt(2) x 0.35 = 0.5 deg, so a 0.5 deg gate
-    # passes only ~60 % of trajectory sets (another CPU's vector width can change them). The
-    # gate is the tolerance plus two standard deviations of that difference: it fails when
-    # the calibration itself is off, not on an unlucky replay.
-    assert abs(replay - target) <= 0.5 + 2.0 * 2**0.5 * SLICE_SCATTER_DEG, (replay, target)
+    assert abs(replay - target) <= 0.5, (replay, target)
     assert result.contains(TRUTH), result.consistent_ranges
 
 

@@ -14,7 +14,10 @@ resumable sweep runner, so an interrupted calibration resumes from its store:
 ``bayes`` (beyond the paper): a Gaussian process fitted to a small Latin-hypercube start
           (default 8 runs) and refined one DEM run at a time at the maximum of the
           expected improvement of the mismatch ``|angle - target|``, stopping when a
-          simulated run lies within the tolerance of every target or the budget is spent.
+          simulated run lies within the tolerance of every target or the budget is spent;
+          then one verification run at the GP's inversion (the point whose predicted
+          response best hits the target), which becomes the result when it is within
+          tolerance (the GP mean averages the seed scatter of the runs around it).
 
 Identifiability: one repose angle cannot pin three parameters - a whole surface of
 (restitution, static friction, rolling friction) gives the same angle. Every method
@@ -246,6 +249,39 @@ def _mismatch(res: Mapping[str, Any], targets: Sequence[Target]) -> float:
     return max(vals)
 
 
+def _fit_gps(lo, hi, seed, x, y, tgts, scatter) -> list[GPSurrogate]:
+    return [
+        GPSurrogate(lo, hi, seed=seed, noise_floor=scatter.get(t.name)).fit(x, y[:, j])
+        for j, t in enumerate(tgts)
+    ]
+
+
+def _gp_inversion(gps, tvals, scales, start, lo, hi, seed) -> np.ndarray:
+    """Parameters minimising the GP's expected squared mismatch, nearest to ``start``.
+
+    Objective: sum over targets of ((mu - target)^2 + sd^2) / tol^2 (the expected squared
+    mismatch of the latent response, so points far from the data are not chosen on a
+    confident-looking extrapolation) + a 1e-3 pull towards ``start`` in the unit cube.
+    """
+    from scipy import optimize
+
+    span = hi - lo
+
+    def objective(p: np.ndarray) -> float:
+        total = 1e-3 * float(np.sum(((p - start) / span) ** 2))
+        for g, t, sc in zip(gps, tvals, scales, strict=True):
+            mu, sd = g.predict(p[None, :])
+            total += float(((mu[0] - t) ** 2 + sd[0] ** 2) / sc**2)
+        return total
+
+    starts = [np.asarray(start, dtype=float), *sobol_points(lo, hi, 4, seed + 3)]
+    sols = [
+        optimize.minimize(objective, s0, method="L-BFGS-B", bounds=list(zip(lo, hi, strict=True)))
+        for s0 in starts
+    ]
+    return np.clip(min(sols, key=lambda r: r.fun).x, lo, hi)
+
+
 def _grid_points(factors, lo, hi, levels):
     axes = [np.linspace(a, b, levels) for a, b in zip(lo, hi, strict=True)]
     mesh = np.meshgrid(*axes, indexing="ij")
@@ -279,6 +315,7 @@ def calibrate(
     scheduler: Any = None,
     progress: bool = True,
     n_consistent_samples: int = 4096,
+    seed_scatter: Mapping[str, float] | None = None,
 ) -> CalibrationResult:
     """Calibrate the factors in ``bounds`` so the simulator's outputs match ``targets``.
 
@@ -288,7 +325,16 @@ def calibrate(
     ``method`` one of grid | bp | bayes (module docstring); ``budget`` the most
     simulator runs (grid/bp: sets the levels per factor as floor(budget^(1/k)),
     bayes: default 16); ``store`` a sweep store directory (default: a temporary one) so
-    a re-run reuses finished runs.
+    a re-run reuses finished runs. ``seed_scatter`` (optional, per target name, the target's
+    unit) is the known seed-to-seed standard deviation of one simulator run: bayes keeps its
+    GP noise at or above it (see :class:`GPSurrogate`), and ``result.note`` reports it.
+
+    Bayes ends with a *verification run*: the parameter set minimising the GP's expected
+    squared mismatch ``sum(((mu - target)^2 + sd^2) / tol^2)`` near the best run (the GP mean
+    averages the scatter of the runs around it, where the closest single run has won partly
+    on its own scatter) is simulated once; it becomes the result when that run is within
+    tolerance, otherwise the closest run stays the result. One run of ``budget`` is kept
+    for it.
     """
     if method not in METHODS:
         raise InputError(field="method", value=method, allowed=f"one of {', '.join(METHODS)}")
@@ -296,6 +342,13 @@ def calibrate(
     bounds = dict(bounds or DEFAULT_BOUNDS)
     factors = list(bounds)
     lo, hi = check_bounds(bounds)
+    scatter = dict(seed_scatter or {})
+    for name, v in scatter.items():
+        if name not in [t.name for t in tgts]:
+            names = [t.name for t in tgts]
+            raise InputError(field="seed_scatter", value=name, allowed=f"a target name: {names}")
+        if not (math.isfinite(float(v)) and float(v) >= 0):
+            raise InputError(field=f"seed_scatter of {name}", value=v, allowed="a standard deviation >= 0")
     if budget is not None and int(budget) < 2:
         raise InputError(field="budget", value=budget, allowed="at least 2 simulator runs")
     if store is None:
@@ -405,8 +458,9 @@ def calibrate(
             if len(x) < 2:
                 raise InputError("fewer than two simulator runs succeeded; see the run table for the errors")
             mism = np.max(np.abs(y - tvals) / scales, axis=1)
-            gps = [GPSurrogate(lo, hi, seed=seed).fit(x, y[:, j]) for j in range(len(tgts))]
-            if mism.min() <= 1.0 or ev.runs >= n_budget:
+            gps = _fit_gps(lo, hi, seed, x, y, tgts, scatter)
+            # one run of the budget stays for the verification run
+            if mism.min() <= 1.0 or ev.runs >= n_budget - 1:
                 break
             i_best = int(np.argmin(mism))
             local = x[i_best] + rng.normal(0.0, 0.08, (512, k)) * (hi - lo)
@@ -428,6 +482,19 @@ def calibrate(
         best_x = x[i_best]
         simulated = dict(zip([t.name for t in tgts], map(float, y[i_best]), strict=True))
         best_mismatch = float(mism[i_best])
+        verified = "no verification run (budget spent)"
+        if ev.runs < n_budget:
+            inv = _gp_inversion(gps, tvals, scales, best_x, lo, hi, seed)
+            res = ev([dict(zip(factors, map(float, inv), strict=True))], "verify")[0]
+            if res is not None and _mismatch(res, tgts) <= 1.0:
+                best_x = inv
+                simulated = {t.name: float(res[t.name]) for t in tgts}
+                best_mismatch = _mismatch(res, tgts)
+                verified = "result: the GP inversion, verified by one run"
+            else:
+                verified = "the GP inversion's verification run missed; result: the closest run"
+            x, y = ev.training()
+            gps = _fit_gps(lo, hi, seed, x, y, tgts, scatter)
 
         def predictor(pts: np.ndarray):
             out = [g.predict(pts) for g in gps]
@@ -438,8 +505,15 @@ def calibrate(
         mask = predictor(samples)[0]
         inside, ranges, frac = _consistent(samples, mask, factors, lo, hi)
         note_extra = (
-            f"{n0} Latin-hypercube runs + {ev.runs - n0} expected-improvement runs; GP seed scatter "
+            f"{n0} Latin-hypercube runs + {ev.runs - n0} expected-improvement and verification runs; "
+            + verified
+            + "; GP seed scatter "
             + ", ".join(f"{g.noise_std:.2g} for {t.name}" for g, t in zip(gps, tgts, strict=True))
+            + (
+                " (floor: " + ", ".join(f"{v:.2g} for {k}" for k, v in scatter.items()) + ")"
+                if scatter
+                else ""
+            )
         )
 
     names = ", ".join(t.name for t in tgts)

@@ -20,6 +20,7 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Sequence
 
@@ -221,16 +222,31 @@ class GPSurrogate(_Scaled):
     """Gaussian-process surrogate with mean and standard deviation, inputs in the box [lo, hi].
 
     Kernel: constant x Matern(nu = 2.5, one length scale per input on the unit cube)
-    + white noise (the DEM's seed-to-seed scatter; its level is fitted).
+    + white noise (the DEM's seed-to-seed scatter; its level is fitted). ``noise_floor``
+    (units of y, e.g. deg; optional) is the known seed-to-seed standard deviation of one
+    evaluation: the fitted noise is kept at or above half its variance (0.71 x the
+    standard deviation), because a dozen noisy runs otherwise let the likelihood explain
+    the scatter as signal (fitted noise 0.004-0.16 deg against a measured 0.35 deg).
     """
 
-    def __init__(self, lo: np.ndarray, hi: np.ndarray, *, seed: int = 0, restarts: int = 4) -> None:
+    def __init__(
+        self,
+        lo: np.ndarray,
+        hi: np.ndarray,
+        *,
+        seed: int = 0,
+        restarts: int = 4,
+        noise_floor: float | None = None,
+    ) -> None:
         self.lo = np.asarray(lo, dtype=float)
         self.hi = np.asarray(hi, dtype=float)
         if self.lo.shape != self.hi.shape or not np.all(self.hi > self.lo):
             raise InputError(field="bounds", value=(self.lo.tolist(), self.hi.tolist()), allowed="low < high")
+        if noise_floor is not None and not (math.isfinite(float(noise_floor)) and float(noise_floor) >= 0):
+            raise InputError(field="noise_floor", value=noise_floor, allowed="a finite std. deviation >= 0")
         self.seed = int(seed)
         self.restarts = int(restarts)
+        self.noise_floor = None if noise_floor is None else float(noise_floor)
         self.model = None
 
     def fit(self, x: np.ndarray, y: np.ndarray) -> GPSurrogate:
@@ -249,9 +265,13 @@ class GPSurrogate(_Scaled):
             )
         self._set_scaling(x, y, self.lo, self.hi)
         k = self.lo.size
+        noise_lo, noise_hi, noise0 = 1e-6, 5e-1, 1e-3
+        if self.noise_floor:  # known scatter, in the scaled units of the fit
+            noise_lo = min(0.5 * (self.noise_floor / self.y_std) ** 2, 0.5 * noise_hi)
+            noise0 = max(noise0, 2.0 * noise_lo)
         kernel = ConstantKernel(1.0, (1e-2, 1e2)) * Matern(
             np.full(k, 0.5), (5e-2, 2e1), nu=2.5
-        ) + WhiteKernel(1e-3, (1e-6, 5e-1))
+        ) + WhiteKernel(noise0, (noise_lo, noise_hi))
         self.model = GaussianProcessRegressor(
             kernel, normalize_y=False, n_restarts_optimizer=self.restarts, random_state=self.seed
         )

@@ -1391,13 +1391,11 @@ class Simulation:
         """Keep (and reorder to) the given internal body indices; spheres follow their bodies."""
         start = self._body_start()
         nsph = self._b["nsph"][keep_bodies]
-        sph_idx = (
-            np.concatenate([np.arange(start[k], start[k + 1]) for k in keep_bodies])
-            if keep_bodies.size
-            else np.zeros(0, dtype=np.int64)
-        )
         if np.all(nsph == 1):
             sph_idx = start[keep_bodies]
+        else:  # the spheres of each kept body in order, without a Python loop over bodies
+            before = np.cumsum(nsph) - nsph  # new index of each kept body's first sphere
+            sph_idx = np.repeat(start[keep_bodies] - before, nsph) + np.arange(int(nsph.sum()))
         for k in self._b:
             if self._b[k].shape[0] == start.shape[0] - 1:
                 self._b[k] = np.ascontiguousarray(self._b[k][keep_bodies])
