@@ -147,3 +147,16 @@ def test_particle_density_loop_converges_on_a_standin(monkeypatch: pytest.Monkey
     assert calibrated.material.density_kg_m3 == pytest.approx(1850.0 / 0.6, rel=0.02)
     with pytest.raises(InputError, match="bulk_density_kg_m3"):
         vt.calibrate_particle_density(cfg, 0.0, progress=False)
+
+
+@pytest.mark.parametrize(("line", "needle"), [
+    ("  seed_scatter_deg: -0.3\n", "calibration.seed_scatter_deg = -0.3"),
+    ("  explore_runs: 100\n", "calibration.explore_runs = 100"),
+])
+def test_bad_calibration_settings_name_the_field(tmp_path: Path, line: str, needle: str) -> None:
+    bad = tmp_path / "bad.yaml"
+    text = ORE.read_text()
+    assert "\ncalibration:\n" in text
+    bad.write_text(text.replace("\ncalibration:\n", "\ncalibration:\n" + line, 1))
+    with pytest.raises(InputError, match=needle):
+        load_bulk_material(bad)

@@ -6,8 +6,8 @@ Truth: an analytic repose surface (calib_standins) with independent Gaussian see
 so their difference scatters by at least sqrt(2) x sigma whatever the calibrator does; the
 calibrator adds its own error. At the DEM slice test's scatter (0.23 deg,
 docs/validation-calibration.md 5.1b) the Bayesian calibrator with the GP noise floor and its
-verification run at the GP inversion passes 0.5 deg in 98 % of 60 trials
-(benchmarks/twin_replay_mc.py on the DEM-like surface); here 20 trials on the stand-in.
+verification run at the GP inversion passes 0.5 deg in 92-98 % of 60 trials
+(benchmarks/twin_replay_mc.py on a DEM-like surface); here 20 trials on the stand-in.
 """
 
 from __future__ import annotations
@@ -62,3 +62,23 @@ def test_gp_noise_floor_keeps_the_fitted_scatter_honest() -> None:
     mu_free, _ = free.predict(x)
     mu_floor, _ = floored.predict(x)
     assert np.sqrt(np.mean((mu_floor - y) ** 2)) > np.sqrt(np.mean((mu_free - y) ** 2))
+
+
+def test_explore_runs_refine_the_set_within_the_budget(tmp_path: Path) -> None:
+    target = _angle(TRUTH, 1000)
+    common = dict(method="bayes", fixed_params={"noise_deg": SIGMA}, seed=0, progress=False,
+                  seed_scatter={"repose_angle_deg": SIGMA})
+    plain = calibrate(standins.noisy_repose_standin, {"repose_angle_deg": target}, budget=16,
+                      store=tmp_path / "a", **common)
+    refined = calibrate(standins.noisy_repose_standin, {"repose_angle_deg": target}, budget=16,
+                        store=tmp_path / "b", explore_runs=4, **common)
+    capped = calibrate(standins.noisy_repose_standin, {"repose_angle_deg": target}, budget=plain.dem_runs + 1,
+                       store=tmp_path / "c", explore_runs=10, **common)
+    assert (refined.runs["phase"] == "explore").sum() == 4 and refined.dem_runs == plain.dem_runs + 4
+    assert capped.dem_runs == plain.dem_runs + 1  # the budget caps the exploration
+    # same calibration up to the exploration; the truth stays inside the refined set
+    assert refined.params == plain.params and refined.contains(TRUTH)
+    # the exploration runs sit near the boundary of the tolerance band: |angle - target| within
+    # a few tolerances, not in the far corners of the box (the surface spans ~30 deg)
+    explore = refined.runs[refined.runs["phase"] == "explore"]
+    assert np.all(np.abs(explore["repose_angle_deg"] - target) < 4.0), explore["repose_angle_deg"].tolist()

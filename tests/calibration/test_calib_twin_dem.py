@@ -12,8 +12,9 @@ seed-to-seed scatter is 0.23 deg (8 seeds; 0.35 deg at the 6-diameter period the
 before, docs/validation-calibration.md 5.1b). The replay differs from the target by the
 calibration's own error plus the scatter of two evaluations, so the scatter decides whether a
 0.5 deg gate is fair: a Monte-Carlo of this calibrator on a synthetic response with the same
-scatter (docs/validation-calibration.md 5.2) passes 0.5 deg in 98 % of 60 trials at 0.23 deg
-(with the GP's noise floor and the verification run at the GP inversion), 67 % at 0.35 deg.
+scatter (docs/validation-calibration.md 5.2) passes 0.5 deg in 92-98 % of 60 trials at 0.23 deg
+(with the verification run at the GP inversion), 67-75 % at 0.35 deg. Four refinement
+runs (`explore_runs=4`) make the consistent set reliable enough to contain the truth (5.2).
 Every DEM run uses one thread (``threads=1``), so the result does not depend on the core
 count; the jobs go through the sweep runner with two local processes. The seeds
 (100 / 0 / 200) were not tuned.
@@ -68,6 +69,7 @@ def test_twin_experiment_on_the_dem(tmp_path: Path) -> None:
         fixed_params=fixed,
         seed=CALIBRATION_SEED,
         seed_scatter={"repose_angle_deg": SLICE_SCATTER_DEG},
+        explore_runs=4,
         store=tmp_path / "store",
         workers=2,
         progress=False,

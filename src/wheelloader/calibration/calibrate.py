@@ -256,6 +256,29 @@ def _fit_gps(lo, hi, seed, x, y, tgts, scatter) -> list[GPSurrogate]:
     ]
 
 
+def _straddle_points(gps, tvals, scales, x, lo, hi, n, seed) -> list[np.ndarray]:
+    """``n`` new points where membership of the consistent set is least certain (straddle).
+
+    Score per candidate: the smallest over targets of (1.96 sd - | |mu - target| - tol |) / tol;
+    candidates within 0.1 (unit cube) of a run or of a point already picked are skipped.
+    """
+    cand = sobol_points(lo, hi, 4096, seed)
+    score = np.full(len(cand), np.inf)
+    for g, t, sc in zip(gps, tvals, scales, strict=True):
+        mu, sd = g.predict(cand)
+        score = np.minimum(score, (1.96 * sd - np.abs(np.abs(mu - t) - sc)) / sc)
+    span = hi - lo
+    taken = [np.asarray(p, dtype=float) for p in x]
+    picked: list[np.ndarray] = []
+    for i in np.argsort(-score):
+        if all(np.linalg.norm((cand[i] - q) / span) >= 0.1 for q in taken):
+            picked.append(cand[i])
+            taken.append(cand[i])
+            if len(picked) == n:
+                break
+    return picked
+
+
 def _gp_inversion(gps, tvals, scales, start, lo, hi, seed) -> np.ndarray:
     """Parameters minimising the GP's expected squared mismatch, nearest to ``start``.
 
@@ -316,6 +339,7 @@ def calibrate(
     progress: bool = True,
     n_consistent_samples: int = 4096,
     seed_scatter: Mapping[str, float] | None = None,
+    explore_runs: int = 0,
 ) -> CalibrationResult:
     """Calibrate the factors in ``bounds`` so the simulator's outputs match ``targets``.
 
@@ -334,7 +358,11 @@ def calibrate(
     averages the scatter of the runs around it, where the closest single run has won partly
     on its own scatter) is simulated once; it becomes the result when that run is within
     tolerance, otherwise the closest run stays the result. One run of ``budget`` is kept
-    for it.
+    for it. ``explore_runs`` (bayes, default 0) more runs, within ``budget``, then refine the
+    *consistent set*: two at a time at the points where the GP is least sure whether the
+    response is inside the tolerance band (the straddle rule of Bryan et al., NIPS 2005:
+    maximum of 1.96 sd - | |mu - target| - tol |). With ten runs in three factors the GP's
+    level set can miss a curved part of the surface (docs/validation-calibration.md 5.2).
     """
     if method not in METHODS:
         raise InputError(field="method", value=method, allowed=f"one of {', '.join(METHODS)}")
@@ -349,6 +377,8 @@ def calibrate(
             raise InputError(field="seed_scatter", value=name, allowed=f"a target name: {names}")
         if not (math.isfinite(float(v)) and float(v) >= 0):
             raise InputError(field=f"seed_scatter of {name}", value=v, allowed="a standard deviation >= 0")
+    if not (isinstance(explore_runs, int | np.integer) and explore_runs >= 0):
+        raise InputError(field="explore_runs", value=explore_runs, allowed="a whole number of runs >= 0")
     if budget is not None and int(budget) < 2:
         raise InputError(field="budget", value=budget, allowed="at least 2 simulator runs")
     if store is None:
@@ -495,6 +525,18 @@ def calibrate(
                 verified = "the GP inversion's verification run missed; result: the closest run"
             x, y = ev.training()
             gps = _fit_gps(lo, hi, seed, x, y, tgts, scatter)
+        # refine the consistent set with what is left of explore_runs (and of the budget)
+        n_explore = max(0, min(int(explore_runs), n_budget - ev.runs))
+        explored = 0
+        while explored < n_explore:
+            batch = _straddle_points(gps, tvals, scales, x, lo, hi, min(2, n_explore - explored),
+                                     seed + 20 + ev.runs)
+            ev([dict(zip(factors, map(float, p), strict=True)) for p in batch], "explore")
+            explored += len(batch)
+            x, y = ev.training()
+            gps = _fit_gps(lo, hi, seed, x, y, tgts, scatter)
+        if explored:
+            verified += f"; {explored} runs refining the consistent set"
 
         def predictor(pts: np.ndarray):
             out = [g.predict(pts) for g in gps]
@@ -505,7 +547,8 @@ def calibrate(
         mask = predictor(samples)[0]
         inside, ranges, frac = _consistent(samples, mask, factors, lo, hi)
         note_extra = (
-            f"{n0} Latin-hypercube runs + {ev.runs - n0} expected-improvement and verification runs; "
+            f"{n0} Latin-hypercube runs + {sum(r['phase'] == 'sequential' for r in ev.rows)} "
+            "expected-improvement runs; "
             + verified
             + "; GP seed scatter "
             + ", ".join(f"{g.noise_std:.2g} for {t.name}" for g, t in zip(gps, tgts, strict=True))

@@ -145,6 +145,14 @@ class CalibrationSpec(ConfigModel):
         }
     )
     method: Literal["grid", "bp", "bayes"] = "bayes"
+    seed_scatter_deg: float | None = Field(
+        None, gt=0.0, lt=30.0,
+        description="seed-to-seed standard deviation of one repose test [deg], if measured: bayes "
+        "keeps its GP noise at or above it",
+    )
+    explore_runs: int = Field(
+        0, ge=0, le=64, description="bayes: runs (within the budget) that refine the consistent set"
+    )
 
     @model_validator(mode="after")
     def _check(self) -> CalibrationSpec:

@@ -116,6 +116,12 @@ def calibrate_bulk_material(
         workers=workers,
         scheduler=scheduler,
         progress=progress,
+        seed_scatter=(
+            {"repose_angle_deg": cfg.calibration.seed_scatter_deg}
+            if cfg.calibration.seed_scatter_deg
+            else None
+        ),
+        explore_runs=cfg.calibration.explore_runs if method == "bayes" else 0,
     )
     files = write_calibration_outputs(cfg, result, out_dir)
     summary = {
