@@ -7,8 +7,14 @@ is handed to the Bayesian calibrator as the measurement, and the calibrator sear
 ``out_dir/calibration/``: the calibrated material YAML, ``runs.csv``/``runs.parquet``
 (every DEM run), ``calibration_history.png`` and ``consistent_set.png``.
 
-``quick=True`` is a smoke test (250 particles, 3 calibration runs, 1 deg tolerance); it is
-not expected to converge.
+The full demo uses the low-noise slice test (``slice_pedestal_pour``: 1500 ore particles
+poured onto a raised strip in a slice periodic along the ridge, 6 particle diameters long;
+the fixed-base angle of the ridge, ~23 s per run on one core). Its seed-to-seed scatter is
+0.61 deg (6 seeds at the truth, 53.27 deg mean); the lifted cylinder at the 400 particles
+the demo could afford scatters by 3.3 deg (6 seeds), so a 0.5-1 deg calibration on it
+measured the noise. Tolerance 1 deg (1.6 x the scatter), the scatter given to the GP as its
+noise floor. ``quick=True`` is a smoke test (250 particles, lifted cylinder, 3 calibration
+runs, 1 deg tolerance); it is not expected to converge.
 """
 
 from __future__ import annotations
@@ -25,6 +31,9 @@ from .workflow import write_calibration_outputs
 __all__ = ["demo_stage", "bundled_ore"]
 
 TRUTH = {"restitution": 0.5, "static_friction": 0.6, "rolling_friction": 0.15}
+#: particles poured in the full demo's slice test, and its seed-to-seed scatter at TRUTH [deg]
+SLICE_COUNT = 1500
+SLICE_SCATTER_DEG = 0.61
 
 
 def bundled_ore() -> BulkMaterial:
@@ -40,11 +49,16 @@ def demo_stage(out_dir: Path, quick: bool = False) -> dict:
     start = time.perf_counter()
     out = Path(out_dir) / "calibration"
     cfg = bundled_ore()
-    # a pile needs a few hundred particles to have a measurable flank; quick = smoke test only
-    count = 250 if quick else 400
-    # 6 + 6 runs keep `make demo` well inside its 10 min on 2 cores (~25 s per run)
-    n_initial, budget, tolerance = (2, 3, 1.0) if quick else (6, 12, 0.5)
-    fixed = {"material": cfg.model_dump(mode="json", exclude={"calibrated"}), "count": count}
+    material = cfg.model_dump(mode="json", exclude={"calibrated"})
+    if quick:  # smoke test only: a pile needs a few hundred particles to have a measurable flank
+        count, method, scatter = 250, "lifted_cylinder", None
+        n_initial, budget, tolerance = 2, 3, 1.0
+    else:
+        count, method, scatter = SLICE_COUNT, "slice_pedestal_pour", SLICE_SCATTER_DEG
+        material["repose_test"].update(slice_length_diameters=6.0, rest_time_s=0.25, max_time_s=3.0)
+        # 6 + up to 6 runs of ~23 s keep `make demo` well inside its 10 min on 2 cores
+        n_initial, budget, tolerance = 6, 12, 1.0
+    fixed = {"material": material, "count": count, "method": method, "threads": 1}
     measured = repose_simulation({**fixed, **TRUTH, "seed": 100})["repose_angle_deg"]
     result = calibrate(
         repose_simulation,
@@ -56,6 +70,7 @@ def demo_stage(out_dir: Path, quick: bool = False) -> dict:
         tolerances={"repose_angle_deg": tolerance},
         fixed_params=fixed,
         seed=0,
+        seed_scatter={"repose_angle_deg": scatter} if scatter else None,
         store=out / "store",
         workers=1,  # in-process: no worker start-up (numba cache load) and no __main__ guard needed
         progress=False,
@@ -64,6 +79,8 @@ def demo_stage(out_dir: Path, quick: bool = False) -> dict:
     return {
         "material": cfg.name,
         "particles_per_test": count,
+        "repose_test": method,
+        "seed_scatter_deg": scatter,
         "true_parameters": dict(TRUTH),
         "target_repose_angle_deg": float(measured),
         "calibrated_parameters": dict(result.params),
