@@ -553,7 +553,8 @@ def calibrate(
             + "; GP seed scatter "
             + ", ".join(f"{g.noise_std:.2g} for {t.name}" for g, t in zip(gps, tgts, strict=True))
             + (
-                " (floor: " + ", ".join(f"{v:.2g} for {k}" for k, v in scatter.items()) + ")"
+                " (known scatter " + ", ".join(f"{v:.2g} for {k}" for k, v in scatter.items())
+                + "; the fit is kept >= 0.71 x it)"
                 if scatter
                 else ""
             )
