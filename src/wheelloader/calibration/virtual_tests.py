@@ -618,87 +618,18 @@ def repose_angle_test(
     d = p.d_eq
     v_rest = 0.01 * math.sqrt(G * d)
     bulk_volume = int(count) * p.volume / 0.58
+    setup = _Setup(
+        dem, material, interaction, wall_material, wall_interaction, p, int(count), bulk_volume, rest_time,
+        max_time, v_rest, seed, threads, rng, progress, vtk_dir,
+    )
     if method == "lifted_cylinder":
-        out = _lifted_cylinder(
-            dem,
-            material,
-            interaction,
-            wall_material,
-            wall_interaction,
-            p,
-            int(count),
-            bulk_volume,
-            aspect,
-            lift_speed,
-            rest_time,
-            max_time,
-            v_rest,
-            seed,
-            threads,
-            rng,
-            progress,
-            vtk_dir,
-        )
+        out = _lifted_cylinder(setup, aspect, lift_speed)
     elif method == "slice_pedestal_drain":
-        out = _slice_pedestal_drain(
-            dem,
-            material,
-            interaction,
-            wall_material,
-            p,
-            int(count),
-            bulk_volume,
-            slice_length_diameters,
-            rest_time,
-            max_time,
-            v_rest,
-            seed,
-            threads,
-            rng,
-            progress,
-            vtk_dir,
-        )
+        out = _slice_pedestal_drain(setup, slice_length_diameters)
     elif method == "slice_pedestal_pour":
-        out = _slice_pedestal_pour(
-            dem,
-            material,
-            interaction,
-            wall_material,
-            p,
-            int(count),
-            bulk_volume,
-            slice_length_diameters,
-            rest_time,
-            max_time,
-            v_rest,
-            seed,
-            threads,
-            rng,
-            progress,
-            vtk_dir,
-            pour_batches,
-        )
+        out = _slice_pedestal_pour(setup, slice_length_diameters, pour_batches)
     else:
-        out = _pour(
-            dem,
-            material,
-            interaction,
-            wall_material,
-            wall_interaction,
-            p,
-            int(count),
-            bulk_volume,
-            rest_time,
-            max_time,
-            v_rest,
-            seed,
-            threads,
-            rng,
-            progress,
-            vtk_dir,
-            pedestal=method == "pedestal_pour",
-            pour_batches=pour_batches,
-        )
+        out = _pour(setup, pedestal=method == "pedestal_pour", pour_batches=pour_batches)
     sim, floor_z, inserted, geometry, bulk, settled = out
     pos, rad = sim.spheres.positions, sim.spheres.radii
     if method in SLICE_METHODS:
@@ -738,43 +669,50 @@ def repose_angle_test(
     )
 
 
-def _lifted_cylinder(
-    dem,
-    material,
-    interaction,
-    wall_material,
-    wall_interaction,
-    p,
-    count,
-    bulk_volume,
-    aspect,
-    lift_speed,
-    rest_time,
-    max_time,
-    v_rest,
-    seed,
-    threads,
-    rng,
-    progress,
-    vtk_dir,
-):
+
+@dataclass
+class _Setup:
+    """What every repose-test geometry needs: the DEM module, the two materials and their
+    interactions, the particle, the count and bulk volume [m^3], the run control (times [s],
+    rest speed [m/s]), the seed, threads, random generator, progress and VTK folder."""
+
+    dem: Any
+    material: Any
+    interaction: Any
+    wall_material: Any
+    wall_interaction: Any
+    p: _Particle
+    count: int
+    bulk_volume: float
+    rest_time: float
+    max_time: float
+    v_rest: float
+    seed: int
+    threads: int | None
+    rng: np.random.Generator
+    progress: bool
+    vtk_dir: str | Path | None
+
+
+def _lifted_cylinder(s: _Setup, aspect, lift_speed):
     from ..dem.insertion import CylinderRegion
 
-    d = p.d_eq
-    radius = (bulk_volume / (2.0 * math.pi * aspect)) ** (1.0 / 3.0)  # V = pi R^2 (2 aspect R)
+    d = s.p.d_eq
+    radius = (s.bulk_volume / (2.0 * math.pi * aspect)) ** (1.0 / 3.0)  # V = pi R^2 (2 aspect R)
     settled_height = 2.0 * aspect * radius
-    loose_height = settled_height * 0.58 / p.loose_fraction + 2 * d
+    loose_height = settled_height * 0.58 / s.p.loose_fraction + 2 * d
     tube_height = loose_height + 2 * d
     spread = radius + 2.5 * settled_height + 4 * d  # a 20 deg pile of that volume fits inside
     top = tube_height + settled_height + 6 * d
     sim = _new_sim(
-        (-spread, -spread, -d), (spread, spread, top + 2 * d + settled_height + 4 * d), seed, threads
+        (-spread, -spread, -d), (spread, spread, top + 2 * d + settled_height + 4 * d), s.seed, s.threads
     )
-    sim.set_interaction(material, material, interaction)
-    sim.set_interaction(material, wall_material, wall_interaction)
+    sim.set_interaction(s.material, s.material, s.interaction)
+    sim.set_interaction(s.material, s.wall_material, s.wall_interaction)
     inner = radius - 0.5 * d  # keep the packing clear of the polygonal tube
-    inserted = _insert(sim, p, CylinderRegion((0.0, 0.0, 0.0), inner, loose_height), count, material, rng)
-    sim.add_plane(point=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), material=wall_material, name="plate")
+    region = CylinderRegion((0.0, 0.0, 0.0), inner, loose_height)
+    inserted = _insert(sim, s.p, region, s.count, s.material, s.rng)
+    sim.add_plane(point=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), material=s.wall_material, name="plate")
     verts, faces = tube_mesh(radius, tube_height)
     # the lift starts when the fill has settled: fall time of the loose column plus a settling allowance
     t_fall = math.sqrt(2.0 * loose_height / G)
@@ -782,14 +720,14 @@ def _lifted_cylinder(
     lift = settled_height + 3 * d
     ts = t_lift + np.linspace(0.0, lift / lift_speed, 11)
     zs = (ts - t_lift) * lift_speed
-    motion = dem.PrescribedMotion(
+    motion = s.dem.PrescribedMotion(
         ts,
         np.column_stack([np.zeros_like(zs), np.zeros_like(zs), zs]),
         np.tile([1.0, 0.0, 0.0, 0.0], (ts.size, 1)),
     )
-    sim.add_mesh(verts, faces, wall_material, name="cylinder", motion=motion)
-    _vtk_writer(sim, vtk_dir, 0.05)
-    sim.run(t_lift, progress=progress)
+    sim.add_mesh(verts, faces, s.wall_material, name="cylinder", motion=motion)
+    _vtk_writer(sim, s.vtk_dir, 0.05)
+    sim.run(t_lift, progress=s.progress)
     # bulk density of the settled fill inside the cylinder (2 d clear of wall, floor and surface)
     pos, rad = sim.spheres.positions, sim.spheres.radii
     top_fill = _surface_height(pos, rad, 0.5 * radius, d)
@@ -799,10 +737,10 @@ def _lifted_cylinder(
         half = r_s / math.sqrt(2.0)  # square sampling box inscribed in the sampling circle
         lo = np.array([-half, -half, 2 * d])
         hi = np.array([half, half, top_fill - 2 * d])
-        bulk = _solid_fraction(pos, rad, lo, hi, n=32) * material.density
-    sim.run(lift / lift_speed, progress=progress)
-    sim.run(rest_time, progress=progress)  # the pile spreads for at least rest_time, then must come to rest
-    settled = _run_until_rest(sim, max(max_time - sim.time, 0.05), v_rest, progress)
+        bulk = _solid_fraction(pos, rad, lo, hi, n=32) * s.material.density
+    sim.run(lift / lift_speed, progress=s.progress)
+    sim.run(s.rest_time, progress=s.progress)  # spreads for at least rest_time, then must come to rest
+    settled = _run_until_rest(sim, max(s.max_time - sim.time, 0.05), s.v_rest, s.progress)
     geometry = {
         "cylinder_radius_m": radius,
         "cylinder_height_m": tube_height,
@@ -814,80 +752,61 @@ def _lifted_cylinder(
     return sim, 0.0, inserted, geometry, bulk, settled
 
 
-def _pour(
-    dem,
-    material,
-    interaction,
-    wall_material,
-    wall_interaction,
-    p,
-    count,
-    bulk_volume,
-    rest_time,
-    max_time,
-    v_rest,
-    seed,
-    threads,
-    rng,
-    progress,
-    vtk_dir,
-    pedestal: bool,
-    pour_batches: int = 20,
-):
+def _pour(s: _Setup, pedestal: bool, pour_batches: int = 20):
     """Pour in batches from a narrow zone kept 2 d above the heap top (a funnel outlet that rises
     with the heap), onto a pedestal disc (``pedestal``) or onto the plate (free heap)."""
     from ..dem.insertion import CylinderRegion
 
-    d = p.d_eq
+    d = s.p.d_eq
     if pedestal:
         # pedestal sized so that about 70 % of the material forms a 35 deg cone on it
-        radius = (3.0 * 0.7 * bulk_volume / (math.pi * math.tan(math.radians(35.0)))) ** (1.0 / 3.0)
+        radius = (3.0 * 0.7 * s.bulk_volume / (math.pi * math.tan(math.radians(35.0)))) ** (1.0 / 3.0)
         z0 = 6 * d  # the pedestal stands above the domain floor: what falls off leaves and is removed
         span = radius + 6 * d
     else:
         # a free heap: room for a 15 deg cone of all the material
-        radius = (3.0 * bulk_volume / (math.pi * math.tan(math.radians(15.0)))) ** (1.0 / 3.0)
+        radius = (3.0 * s.bulk_volume / (math.pi * math.tan(math.radians(15.0)))) ** (1.0 / 3.0)
         z0 = 0.0
         span = radius + 4 * d
     zone_r = max(0.12 * radius, 2.5 * d)
     # a stream of small batches: one large batch falls as a column and collapses, spreading the heap
     # flat (measured: 3 deg for the ore with four batches); the next batch follows when the previous
     # one has fallen through the zone
-    batch = max(10, math.ceil(count / max(int(pour_batches), 1)))
-    zone_h = max(6 * d, batch * p.volume / (p.loose_fraction * math.pi * (zone_r - p.bounding) ** 2))
+    batch = max(10, math.ceil(s.count / max(int(pour_batches), 1)))
+    zone_h = max(6 * d, batch * s.p.volume / (s.p.loose_fraction * math.pi * (zone_r - s.p.bounding) ** 2))
 
     # highest possible heap: all the material in a 55 deg cone
-    cone = (3.0 * bulk_volume * math.tan(math.radians(55.0)) ** 2 / math.pi) ** (1.0 / 3.0) + 4 * d
+    cone = (3.0 * s.bulk_volume * math.tan(math.radians(55.0)) ** 2 / math.pi) ** (1.0 / 3.0) + 4 * d
     sim = _new_sim(
         (-span, -span, z0 - (6 * d if pedestal else d)),
         (span, span, z0 + cone + zone_h + 8 * d),
-        seed,
-        threads,
+        s.seed,
+        s.threads,
     )
-    sim.set_interaction(material, material, interaction)
-    sim.set_interaction(material, wall_material, wall_interaction)
+    sim.set_interaction(s.material, s.material, s.interaction)
+    sim.set_interaction(s.material, s.wall_material, s.wall_interaction)
 
     def pour_batch() -> int:
         top = float((sim.spheres.positions[:, 2] + sim.spheres.radii).max()) if len(sim.spheres) else z0
         region = CylinderRegion((0.0, 0.0, max(top, z0) + 2 * d), zone_r, zone_h)
-        return _insert(sim, p, region, min(batch, count - inserted), material, rng)
+        return _insert(sim, s.p, region, min(batch, s.count - inserted), s.material, s.rng)
 
     inserted = 0
     inserted += pour_batch()  # walls after the first particles (the engine sizes wall history then)
     if pedestal:
         verts, faces = disc_mesh(radius, z0)
-        sim.add_mesh(verts, faces, wall_material, name="pedestal")
+        sim.add_mesh(verts, faces, s.wall_material, name="pedestal")
     else:
-        sim.add_plane(point=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), material=wall_material, name="plate")
-    _vtk_writer(sim, vtk_dir, 0.05)
+        sim.add_plane(point=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), material=s.wall_material, name="plate")
+    _vtk_writer(sim, s.vtk_dir, 0.05)
     fall = math.sqrt(2.0 * (zone_h + 2 * d) / G)
-    sim.run(fall, progress=progress)
-    while inserted < count and sim.time < max_time:
+    sim.run(fall, progress=s.progress)
+    while inserted < s.count and sim.time < s.max_time:
         added = pour_batch()
         inserted += added
-        sim.run(fall, progress=progress)
-    sim.run(rest_time, progress=progress)  # the pile spreads for at least rest_time, then must come to rest
-    settled = _run_until_rest(sim, max(max_time - sim.time, 0.05), v_rest, progress)
+        sim.run(fall, progress=s.progress)
+    sim.run(s.rest_time, progress=s.progress)  # spreads for at least rest_time, then must come to rest
+    settled = _run_until_rest(sim, max(s.max_time - sim.time, 0.05), s.v_rest, s.progress)
     key = "pedestal" if pedestal else "heap_room"
     geometry = {
         f"{key}_radius_m": radius,
@@ -933,64 +852,47 @@ def _wall_mesh(x: float, y0: float, y1: float, z0: float, z1: float, cell: float
     return np.column_stack([np.full(len(verts), x), verts[:, 1], verts[:, 0]]), faces
 
 
-def _slice_pedestal_drain(
-    dem,
-    material,
-    interaction,
-    wall_material,
-    p,
-    count,
-    bulk_volume,
-    slice_length_diameters,
-    rest_time,
-    max_time,
-    v_rest,
-    seed,
-    threads,
-    rng,
-    progress,
-    vtk_dir,
-):
+def _slice_pedestal_drain(s: _Setup, slice_length_diameters):
     """Fill a block on a raised strip between two retaining walls, pull the walls away, let the
     excess drain off both edges of the strip; periodic along the strip (y)."""
     from ..dem.insertion import BoxRegion
 
-    d = p.d_eq
+    d = s.p.d_eq
     length = slice_length_diameters * d
     # bulk volume = width x fill height x length with fill height = aspect x width
-    width = math.sqrt(bulk_volume / (SLICE_FILL_ASPECT * length))
+    width = math.sqrt(s.bulk_volume / (SLICE_FILL_ASPECT * length))
     half = 0.5 * width
     fill_height = SLICE_FILL_ASPECT * width
-    loose_height = fill_height * 0.58 / p.loose_fraction + 2 * d
+    loose_height = fill_height * 0.58 / s.p.loose_fraction + 2 * d
     z0 = 4 * d  # the strip stands above the domain floor: what drains off falls out and is removed
     gap = 8 * d  # the walls move this far out, clear of the material falling past the edges
     wall_top = z0 + loose_height + 2 * d
     sim = _new_sim(
         (-half - gap - 2 * d, 0.0, 0.0),
         (half + gap + 2 * d, length, wall_top + 2 * d),
-        seed,
-        threads,
+        s.seed,
+        s.threads,
         periodic=(False, True, False),
     )
-    sim.set_interaction(material, material, interaction)
-    sim.set_interaction(material, wall_material, interaction)
+    sim.set_interaction(s.material, s.material, s.interaction)
+    sim.set_interaction(s.material, s.wall_material, s.interaction)
     # the retaining walls are frictionless: their release must not drag the block's faces
-    retainer = dem.Material("retainer", density=7850.0, poisson_ratio=0.3, shear_modulus=7e10)
+    retainer = s.dem.Material("retainer", density=7850.0, poisson_ratio=0.3, shear_modulus=7e10)
     sim.set_interaction(
-        material,
+        s.material,
         retainer,
-        dem.Interaction(
-            restitution=interaction.restitution,
+        s.dem.Interaction(
+            restitution=s.interaction.restitution,
             static_friction=0.0,
             rolling_friction=0.0,
-            rolling_model=interaction.rolling_model,
+            rolling_model=s.interaction.rolling_model,
         ),
     )
     region = BoxRegion((-half, 0.0, z0), (half, length, z0 + loose_height))
-    inserted = _insert(sim, p, region, count, material, rng)
+    inserted = _insert(sim, s.p, region, s.count, s.material, s.rng)
     # walls after the first particles (the engine sizes the wall history then); the strip spans the
     # period exactly, so it needs no periodic image
-    _strip_with_rims(sim, wall_material, half, length, z0, d)
+    _strip_with_rims(sim, s.wall_material, half, length, z0, d)
     t_fall = math.sqrt(2.0 * loose_height / G)
     t_release = t_fall + 0.25
     release_speed = 1.0  # m/s, quick next to the drain (~sqrt(g h) ~ 0.3 m/s)
@@ -998,19 +900,19 @@ def _slice_pedestal_drain(
     for sign, name in ((-1.0, "wall_left"), (1.0, "wall_right")):
         wv, wf = _wall_mesh(sign * half, 0.0, length, z0 - d, wall_top, 4 * d)
         xs = sign * (ts - t_release) * release_speed
-        motion = dem.PrescribedMotion(
+        motion = s.dem.PrescribedMotion(
             ts,
             np.column_stack([xs, np.zeros_like(xs), np.zeros_like(xs)]),
             np.tile([1.0, 0.0, 0.0, 0.0], (ts.size, 1)),
         )
         sim.add_mesh(wv, wf, retainer, name=name, motion=motion)
-    _vtk_writer(sim, vtk_dir, 0.05)
-    sim.run(t_release, progress=progress)
+    _vtk_writer(sim, s.vtk_dir, 0.05)
+    sim.run(t_release, progress=s.progress)
     pos, rad = sim.spheres.positions, sim.spheres.radii
     settled_fill = float(np.median(_column_tops(pos, rad, d)))
-    sim.run(gap / release_speed, progress=progress)
-    sim.run(rest_time, progress=progress)
-    settled = _run_until_rest(sim, max(max_time - sim.time, 0.05), v_rest, progress)
+    sim.run(gap / release_speed, progress=s.progress)
+    sim.run(s.rest_time, progress=s.progress)
+    settled = _run_until_rest(sim, max(s.max_time - sim.time, 0.05), s.v_rest, s.progress)
     geometry = {
         "pedestal_width_m": width,
         "slice_length_m": length,
@@ -1034,49 +936,31 @@ def _strip_with_rims(sim, wall_material, half: float, length: float, z0: float, 
         sim.add_mesh(rv, rf, wall_material, name=f"rim_{'left' if sign < 0 else 'right'}")
 
 
-def _slice_pedestal_pour(
-    dem,
-    material,
-    interaction,
-    wall_material,
-    p,
-    count,
-    bulk_volume,
-    slice_length_diameters,
-    rest_time,
-    max_time,
-    v_rest,
-    seed,
-    threads,
-    rng,
-    progress,
-    vtk_dir,
-    pour_batches,
-):
+def _slice_pedestal_pour(s: _Setup, slice_length_diameters, pour_batches):
     """Pour in batches from a line source along the strip's axis, kept 2 d above the crest, onto a
     raised strip with rims; the excess spills over the rims and leaves the domain; periodic in y."""
     from ..dem.insertion import BoxRegion
 
-    d = p.d_eq
+    d = s.p.d_eq
     length = slice_length_diameters * d
     # strip half-width b: the poured bulk volume is SLICE_POUR_EXCESS x a 35 deg ridge on it
     # (b^2 tan 35 x length): a ridge of up to atan(3.5 tan 35) = 68 deg cross-section angle can
     # form, so what stays is set by the friction, not by the supply
-    half = math.sqrt(bulk_volume / (SLICE_POUR_EXCESS * math.tan(math.radians(35.0)) * length))
+    half = math.sqrt(s.bulk_volume / (SLICE_POUR_EXCESS * math.tan(math.radians(35.0)) * length))
     zone_half = max(2.0 * d, 0.2 * half)
-    batch = max(10, math.ceil(count / max(int(pour_batches), 1)))
-    zone_h = max(3 * d, batch * p.volume / (p.loose_fraction * 2 * (zone_half - p.bounding) * length))
+    batch = max(10, math.ceil(s.count / max(int(pour_batches), 1)))
+    zone_h = max(3 * d, batch * s.p.volume / (s.p.loose_fraction * 2 * (zone_half - s.p.bounding) * length))
     z0 = 4 * d
     ridge_max = half * math.tan(math.radians(60.0))
     sim = _new_sim(
         (-half - 6 * d, 0.0, 0.0),
         (half + 6 * d, length, z0 + ridge_max + zone_h + 8 * d),
-        seed,
-        threads,
+        s.seed,
+        s.threads,
         periodic=(False, True, False),
     )
-    sim.set_interaction(material, material, interaction)
-    sim.set_interaction(material, wall_material, interaction)
+    sim.set_interaction(s.material, s.material, s.interaction)
+    sim.set_interaction(s.material, s.wall_material, s.interaction)
     inserted = 0
 
     def pour_batch() -> int:
@@ -1084,18 +968,18 @@ def _slice_pedestal_pour(
         top = float((sim.spheres.positions[on, 2] + sim.spheres.radii[on]).max()) if np.any(on) else z0
         lo = (-zone_half, 0.0, max(top, z0) + 2 * d)
         region = BoxRegion(lo, (zone_half, length, lo[2] + zone_h))
-        return _insert(sim, p, region, min(batch, count - inserted), material, rng)
+        return _insert(sim, s.p, region, min(batch, s.count - inserted), s.material, s.rng)
 
     inserted += pour_batch()  # walls after the first particles (the engine sizes wall history then)
-    _strip_with_rims(sim, wall_material, half, length, z0, d)
-    _vtk_writer(sim, vtk_dir, 0.05)
+    _strip_with_rims(sim, s.wall_material, half, length, z0, d)
+    _vtk_writer(sim, s.vtk_dir, 0.05)
     fall = math.sqrt(2.0 * (zone_h + 2 * d) / G)
-    sim.run(fall, progress=progress)
-    while inserted < count and sim.time < max_time:
+    sim.run(fall, progress=s.progress)
+    while inserted < s.count and sim.time < s.max_time:
         inserted += pour_batch()
-        sim.run(fall, progress=progress)
-    sim.run(rest_time, progress=progress)
-    settled = _run_until_rest(sim, max(max_time - sim.time, 0.05), v_rest, progress)
+        sim.run(fall, progress=s.progress)
+    sim.run(s.rest_time, progress=s.progress)
+    settled = _run_until_rest(sim, max(s.max_time - sim.time, 0.05), s.v_rest, s.progress)
     geometry = {
         "pedestal_width_m": 2 * half,
         "slice_length_m": length,
