@@ -91,6 +91,21 @@ class ReposeAngleMeasurement:
         }
 
 
+def _flank_band_and_bin_width(pts, radii, bin_width, lower_fraction, upper_fraction) -> float:
+    """Check the flank band fractions; the column width [m]: ``bin_width`` or one mean diameter."""
+    if not (0.0 <= lower_fraction < upper_fraction <= 1.0):
+        raise InputError(field="lower_fraction/upper_fraction", value=(lower_fraction, upper_fraction),
+                         allowed="0 <= lower_fraction < upper_fraction <= 1")
+    if bin_width is None:
+        if radii is None:
+            raise InputError(field="bin_width", value=None, allowed="give bin_width [m] or the radii")
+        rad = np.broadcast_to(np.asarray(radii, dtype=float), (pts.shape[0],))
+        if not np.all(rad > 0):
+            raise InputError(field="radii", value=float(rad.min()), allowed="all radii must be > 0 m")
+        bin_width = 2.0 * float(rad.mean())
+    return bin_width
+
+
 def _check_points(points: np.ndarray) -> np.ndarray:
     pts = np.asarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != 3:
@@ -169,16 +184,7 @@ def measure_repose_angle(
     pts = _check_points(points)
     if int(n_sectors) != n_sectors or n_sectors < 3:
         raise InputError(field="n_sectors", value=n_sectors, allowed="an integer >= 3")
-    if not (0.0 <= lower_fraction < upper_fraction <= 1.0):
-        raise InputError(field="lower_fraction/upper_fraction", value=(lower_fraction, upper_fraction),
-                         allowed="0 <= lower_fraction < upper_fraction <= 1")
-    if bin_width is None:
-        if radii is None:
-            raise InputError(field="bin_width", value=None, allowed="give bin_width [m] or the radii")
-        rad = np.broadcast_to(np.asarray(radii, dtype=float), (pts.shape[0],))
-        if not np.all(rad > 0):
-            raise InputError(field="radii", value=float(rad.min()), allowed="all radii must be > 0 m")
-        bin_width = 2.0 * float(rad.mean())
+    bin_width = _flank_band_and_bin_width(pts, radii, bin_width, lower_fraction, upper_fraction)
     sector, r, h, center_used, _ = surface_points(
         pts, bin_width=bin_width, n_sectors=int(n_sectors), center=center, floor_z=floor_z
     )
@@ -405,16 +411,7 @@ def measure_ridge_angle(
     y_lo, y_hi = (float(v) for v in period_y)
     if not (math.isfinite(y_lo) and math.isfinite(y_hi) and y_hi > y_lo):
         raise InputError(field="period_y", value=period_y, allowed="(y_lo, y_hi) with y_hi > y_lo [m]")
-    if not (0.0 <= lower_fraction < upper_fraction <= 1.0):
-        raise InputError(field="lower_fraction/upper_fraction", value=(lower_fraction, upper_fraction),
-                         allowed="0 <= lower_fraction < upper_fraction <= 1")
-    if bin_width is None:
-        if radii is None:
-            raise InputError(field="bin_width", value=None, allowed="give bin_width [m] or the radii")
-        rad = np.broadcast_to(np.asarray(radii, dtype=float), (pts.shape[0],))
-        if not np.all(rad > 0):
-            raise InputError(field="radii", value=float(rad.min()), allowed="all radii must be > 0 m")
-        bin_width = 2.0 * float(rad.mean())
+    bin_width = _flank_band_and_bin_width(pts, radii, bin_width, lower_fraction, upper_fraction)
     if not (bin_width > 0 and math.isfinite(bin_width)):
         raise InputError(field="bin_width", value=bin_width, allowed="must be > 0 m")
     if base_half_width is not None and not (math.isfinite(base_half_width) and base_half_width > 0):
