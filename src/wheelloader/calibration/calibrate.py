@@ -286,8 +286,6 @@ def _gp_inversion(gps, tvals, scales, start, lo, hi, seed) -> np.ndarray:
     mismatch of the latent response, so points far from the data are not chosen on a
     confident-looking extrapolation) + a 1e-3 pull towards ``start`` in the unit cube.
     """
-    from scipy import optimize
-
     span = hi - lo
 
     def objective(p: np.ndarray) -> float:
@@ -298,11 +296,18 @@ def _gp_inversion(gps, tvals, scales, start, lo, hi, seed) -> np.ndarray:
         return total
 
     starts = [np.asarray(start, dtype=float), *sobol_points(lo, hi, 4, seed + 3)]
+    return np.clip(_bounded_minimum(objective, starts, lo, hi), lo, hi)
+
+
+def _bounded_minimum(objective, starts, lo, hi) -> np.ndarray:
+    """The best of L-BFGS-B runs of ``objective`` inside the box [lo, hi], one from each start."""
+    from scipy import optimize
+
     sols = [
         optimize.minimize(objective, s0, method="L-BFGS-B", bounds=list(zip(lo, hi, strict=True)))
         for s0 in starts
     ]
-    return np.clip(min(sols, key=lambda r: r.fun).x, lo, hi)
+    return min(sols, key=lambda r: r.fun).x
 
 
 def _grid_points(factors, lo, hi, levels):
@@ -456,14 +461,7 @@ def calibrate(
                 miss = (bp_pred(p[None, :])[0] - tvals) / scales
                 return float(np.sum(miss**2) + 1e-3 * np.sum(((p - best_x) / span) ** 2))
 
-            from scipy import optimize
-
-            starts = [best_x, *sobol_points(lo, hi, 4, seed + 2)]
-            sols = [
-                optimize.minimize(objective, s, method="L-BFGS-B", bounds=list(zip(lo, hi, strict=True)))
-                for s in starts
-            ]
-            inv = min(sols, key=lambda r: r.fun).x
+            inv = _bounded_minimum(objective, [best_x, *sobol_points(lo, hi, 4, seed + 2)], lo, hi)
             res = ev([dict(zip(factors, map(float, inv), strict=True))], "verify")[0]
             if res is not None and _mismatch(res, tgts) <= best_mismatch:
                 best_x = inv
