@@ -646,13 +646,25 @@ def repose_angle_test(
         floor_z=floor_z,
         bin_width=2.0 * p.unit_sphere_radius * p.mean_scale,
     )
+    measured = {
+        "angle_deg": m.angle_deg,
+        "angle_spread_deg": m.spread_deg,
+        "sector_angles_deg": [float(a) for a in m.sector_angles_deg],
+        "pile_height_m": m.height_m,
+        "bulk_density_kg_m3": bulk,
+        "particles": int(len(sim.particles)),
+    }
+    return _packed_result(sim, measured, inserted, start, settled, method, seed, material, interaction,
+                          geometry, keep_positions)
+
+
+def _packed_result(
+    sim, measured, inserted, start, settled, method, seed, material, interaction, geometry, keep
+) -> ReposeTestResult:
+    """A :class:`ReposeTestResult` from the ``measured`` figures and the run's own record."""
+    pos, rad = sim.spheres.positions, sim.spheres.radii
     return ReposeTestResult(
-        angle_deg=m.angle_deg,
-        angle_spread_deg=m.spread_deg,
-        sector_angles_deg=[float(a) for a in m.sector_angles_deg],
-        pile_height_m=m.height_m,
-        bulk_density_kg_m3=bulk,
-        particles=int(len(sim.particles)),
+        **measured,
         inserted=inserted,
         removed=int(sim.removed_count),
         runtime_s=time.perf_counter() - start,
@@ -664,8 +676,8 @@ def repose_angle_test(
         material=material.to_dict(),
         interaction=interaction.to_dict(),
         geometry=geometry,
-        positions=pos.copy() if keep_positions else None,
-        radii=rad.copy() if keep_positions else None,
+        positions=pos.copy() if keep else None,
+        radii=rad.copy() if keep else None,
     )
 
 
@@ -1037,28 +1049,17 @@ def _ridge_result(sim, z0, inserted, geometry, settled, p, start, seed, material
         "fixed_base_angle_deg": m.fixed_base_angle_deg,
         "cross_section_m2": m.cross_section_m2,
     }
-    return ReposeTestResult(
+    measured = {
         # the fixed-base angle: an integral over the ridge, far less seed scatter than the flank fits
-        angle_deg=m.fixed_base_angle_deg,
-        angle_spread_deg=m.spread_deg,
-        sector_angles_deg=[float(a) for a in m.flank_angles_deg.ravel()],
-        pile_height_m=m.height_m,
-        bulk_density_kg_m3=math.nan,
-        particles=int(np.count_nonzero(on_base)),
-        inserted=inserted,
-        removed=int(sim.removed_count),
-        runtime_s=time.perf_counter() - start,
-        simulated_time_s=float(sim.time),
-        steps=int(sim.step_count),
-        settled=settled,
-        method=method,
-        seed=int(seed),
-        material=material.to_dict(),
-        interaction=interaction.to_dict(),
-        geometry=geometry,
-        positions=pos.copy() if keep else None,
-        radii=rad.copy() if keep else None,
-    )
+        "angle_deg": m.fixed_base_angle_deg,
+        "angle_spread_deg": m.spread_deg,
+        "sector_angles_deg": [float(a) for a in m.flank_angles_deg.ravel()],
+        "pile_height_m": m.height_m,
+        "bulk_density_kg_m3": math.nan,
+        "particles": int(np.count_nonzero(on_base)),
+    }
+    return _packed_result(sim, measured, inserted, start, settled, method, seed, material, interaction,
+                          geometry, keep)
 
 
 # ----------------------------------------------------------------------------- sweep simulator
