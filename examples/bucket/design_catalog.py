@@ -7,7 +7,7 @@ How the `designed` values were made (the record behind every `designed` mark):
    ground, tilt-back >= 45 deg at ground and carry, dump >= 50 deg at full lift, bucket
    angle change <= 3 deg over the lift range with the tilt cylinder locked, transmission
    angles >= 25 deg, cylinder closed length >= stroke + 0.35 m, and the LiuGong 856
-   dump clearance 3.10 m / reach 1.034 m at 45 deg (REFERENCES.md). Result: FIVE_T below.
+   dump clearance 3.10 m / reach 1.034 m at 45 deg (LiuGong 856 specification). Result: FIVE_T below.
 2. Each bucket is the 5 t profile fitted (wheelloader.bucket.fit_to_capacity) to the
    class's rated capacity and inner width (the 5 t keeps the paper's L1 = 1.1407 m).
 3. The linkage of a class is the 5 t linkage scaled by the bucket's profile scale factor
@@ -46,7 +46,7 @@ FIVE_T = {
 }
 DESIGN_5T_BASE = BucketDesign()
 
-REF = "REFERENCES.md, Machines"
+REF = "LiuGong product specifications"
 CLASSES = {
     # name: rated kg, op. weight kg, capacity m3, inner width m, wheelbase m, tyre, plate t m, description
     "3t": (3000, 10600, 1.8, 2.45, 2.80, "17.5-25", 0.016, "3 t class (ZL30 / LW300 type)"),
@@ -66,8 +66,8 @@ SOURCES_5T = {
     "vehicle.tyre_size": f"source: LiuGong 856III tyres 23.5R25 ({REF})",
     "vehicle.breakout_rating": f"source: LiuGong 856 / 856III breakout force 160 kN ({REF})",
     "vehicle.dump_clearance_rating": f"source: LiuGong 856 dump height 3.10 m ({REF})",
-    "bucket.inner_width": "source: paper, 5 t loader bucket width B = 2.88 m (PAPER.md section 3)",
-    "bucket.floor_length": "source: paper, 5 t loader bucket depth L1 = 1.1407 m (PAPER.md section 3)",
+    "bucket.inner_width": "source: paper, 5 t loader bucket width B = 2.88 m (the paper, section 3)",
+    "bucket.floor_length": "source: paper, 5 t loader bucket depth L1 = 1.1407 m (the paper, section 3)",
 }
 TYRE_RADIUS_5T = 0.765  # 23.5R25 loaded rolling radius (designed: ~0.95 of the 1.61 m diameter / 2)
 

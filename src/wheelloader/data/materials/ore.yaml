@@ -1,4 +1,4 @@
-# Crushed ore of "triple-sphere" particles (the paper's particle shape, PAPER.md section 5),
+# Crushed ore of "triple-sphere" particles (the paper's particle shape, its section 5),
 # the worked example of `wheelloader calibrate bulk`. SI units throughout.
 #
 #   wheelloader calibrate repose examples/materials/ore.yaml            # one repose test
