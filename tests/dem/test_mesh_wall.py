@@ -197,3 +197,43 @@ def test_transform_triangles_kernel_matches_numpy() -> None:
     out = np.empty((12, 3, 3))
     transform_triangles(v, f, x, r.as_quat(scalar_first=True), out)
     np.testing.assert_allclose(out, (r.apply(v) + x)[f], atol=1e-14)
+
+
+def test_planes_and_meshes_share_one_wall_interface_and_history() -> None:
+    from wheelloader.dem.simulation import ForceHistory, Plane
+    from wheelloader.dem.walls import MeshHistory, Wall, WallHistory
+
+    assert ForceHistory is WallHistory and MeshHistory is WallHistory
+    plane = Plane((0, 0, 1.0), (0, 0, 2.0), STEEL, "floor")
+    v, f = _square()
+    mesh = MeshWall(v, f, STEEL, name="plate", reference_point=(0.1, 0.0, 0.0))
+    for wall in (plane, mesh):
+        assert isinstance(wall, Wall)
+        assert wall.force.shape == (3,) and wall.torque.shape == (3,)
+        assert isinstance(wall.history, WallHistory)
+    # the plane's reference point defaults to its point; its normal is made unit length
+    np.testing.assert_array_equal(plane.reference_point_world(0.3), [0.0, 0.0, 1.0])
+    np.testing.assert_array_equal(plane.normal, [0.0, 0.0, 1.0])
+    # blocks and single samples land in one series, in order, bit for bit
+    h = plane.history
+    t = np.arange(100) * 1e-3
+    force = np.column_stack([t, -t, 2 * t])
+    h.record(t[:70], force[:70], -force[:70])
+    for k in range(70, 100):
+        h.append(t[k], force[k], -force[k])
+    assert len(h) == 100
+    np.testing.assert_array_equal(h.time, t)
+    np.testing.assert_array_equal(h.force, force)
+    np.testing.assert_array_equal(h.torque, -force)
+    with pytest.raises(InputError):
+        h.record(t[:3], force[:2], force[:3])
+
+
+def test_to_dict_is_the_state_dict_of_before() -> None:
+    v, f = _square()
+    w = MeshWall(v, f, STEEL, name="plate")
+    assert MeshWall.state_dict is MeshWall.to_dict and MeshWall.from_state_dict == MeshWall.from_dict
+    w.record(0.5, (1.0, 2.0, 3.0), (0.0, 0.0, -1.0))
+    w2 = MeshWall.from_dict(w.to_dict(), material=STEEL)
+    np.testing.assert_array_equal(w2.history.force, [[1.0, 2.0, 3.0]])
+    assert w2.to_dict()["motion_kind"] == "none"

@@ -23,6 +23,8 @@ import numpy as np
 
 from ..errors import InputError, SimulationError
 from . import _kernels as K
+from ._inputs import points as _points
+from ._inputs import vec3 as _vec3
 from .clump import ClumpTemplate, quat_conjugate, quat_from_matrix, quat_multiply, quat_to_matrix
 from .contact import (
     ROLL_EPSD,
@@ -34,35 +36,11 @@ from .contact import (
     interaction_table,
     rayleigh_time,
 )
+from .walls import ForceHistory, MeshWall, Plane, Wall
 
 __all__ = ["Box", "Plane", "ForceHistory", "Simulation"]
 
 CHECKPOINT_FORMAT = "wheelloader-dem-1"
-
-
-def _vec3(name: str, value: Any) -> np.ndarray:
-    try:
-        v = np.asarray(value, dtype=np.float64).reshape(3)
-    except (TypeError, ValueError):
-        raise InputError(field=name, value=value, allowed="must be 3 numbers") from None
-    if not np.all(np.isfinite(v)):
-        raise InputError(field=name, value=v.tolist(), allowed="must be finite")
-    return v
-
-
-def _points(name: str, value: Any, n: int | None = None) -> np.ndarray:
-    try:
-        a = np.array(value, dtype=np.float64, ndmin=2)
-    except (TypeError, ValueError):
-        raise InputError(field=name, value=value, allowed="must be an (n, 3) array of numbers") from None
-    if a.ndim != 2 or a.shape[1] != 3 or (n is not None and a.shape[0] != n):
-        raise InputError(
-            field=name, value=a.shape, allowed=f"must have shape ({n if n is not None else 'n'}, 3)"
-        )
-    bad = np.flatnonzero(~np.all(np.isfinite(a), axis=1))
-    if bad.size:
-        raise InputError(field=f"{name}[{bad[0]}]", value=a[bad[0]].tolist(), allowed="must be finite")
-    return np.ascontiguousarray(a)
 
 
 @dataclass(frozen=True)
@@ -92,69 +70,6 @@ class Box:
     def lengths(self) -> np.ndarray:
         """Edge lengths [m] (3,)."""
         return self.hi - self.lo
-
-
-class ForceHistory:
-    """Sampled wall load: ``time`` (k,) [s], ``force`` (k,3) [N], ``torque`` (k,3) [N m].
-
-    Each sample is the average over the sampling interval (``Simulation(sensor_every=...)``
-    steps) of the force and torque the particles exert on the wall.
-    """
-
-    def __init__(self) -> None:
-        self._t: list[np.ndarray] = []
-        self._f: list[np.ndarray] = []
-        self._m: list[np.ndarray] = []
-
-    def record(self, t: Any, force: Any, torque: Any) -> None:
-        """Append samples (scalars or arrays of times with (k,3) force/torque)."""
-        self._t.append(np.atleast_1d(np.asarray(t, dtype=np.float64)))
-        self._f.append(np.asarray(force, dtype=np.float64).reshape(-1, 3))
-        self._m.append(np.asarray(torque, dtype=np.float64).reshape(-1, 3))
-
-    @property
-    def time(self) -> np.ndarray:
-        return np.concatenate(self._t) if self._t else np.zeros(0)
-
-    @property
-    def force(self) -> np.ndarray:
-        return np.concatenate(self._f) if self._f else np.zeros((0, 3))
-
-    @property
-    def torque(self) -> np.ndarray:
-        return np.concatenate(self._m) if self._m else np.zeros((0, 3))
-
-    def __len__(self) -> int:
-        return int(sum(len(t) for t in self._t))
-
-
-class Plane:
-    """An infinite plane wall through ``point`` [m] with unit ``normal`` pointing into the domain.
-
-    ``force`` (3,) [N] and ``torque`` (3,) [N m] (about ``reference_point``) are the load
-    the particles exerted on the plane during the last step; ``history`` is sampled.
-    """
-
-    def __init__(
-        self, point: Any, normal: Any, material: Material, name: str, reference_point: Any = None
-    ) -> None:
-        self.point = _vec3("point", point)
-        nrm = _vec3("normal", normal)
-        length = float(np.linalg.norm(nrm))
-        if length == 0.0:
-            raise InputError(field="normal", value=nrm.tolist(), allowed="must be a non-zero vector")
-        self.normal = nrm / length
-        self.material = material
-        self.name = name
-        self.reference_point = (
-            self.point.copy() if reference_point is None else _vec3("reference_point", reference_point)
-        )
-        self.force = np.zeros(3)
-        self.torque = np.zeros(3)
-        self.history = ForceHistory()
-
-    def __repr__(self) -> str:
-        return f"Plane(name={self.name!r}, point={self.point.tolist()}, normal={self.normal.tolist()})"
 
 
 class _Particles:
@@ -979,15 +894,13 @@ class Simulation:
         name: str | None = None,
         motion: Any = None,
         reference_point: Any = (0.0, 0.0, 0.0),
-    ) -> Any:
+    ) -> MeshWall:
         """Add a triangle-mesh wall (vertices (n,3) [m] in its body frame, faces (m,3)).
 
         ``motion``: None (fixed, body frame = world frame), a :class:`PrescribedMotion` or a
         callable ``t -> (position, quaternion)``; ``reference_point`` (body frame [m]) is the
         point about which the sensor torque is taken. Returns the :class:`MeshWall`.
         """
-        from .mesh import MeshWall
-
         if material is None:
             raise InputError(field="material", value=None, allowed="a mesh needs a dem.Material")
         self._material_index(material)
@@ -997,7 +910,7 @@ class Simulation:
         wall = MeshWall(vertices, faces, material, name=name, motion=motion, reference_point=reference_point)
         return self._attach_mesh(wall)
 
-    def _attach_mesh(self, wall: Any) -> Any:
+    def _attach_mesh(self, wall: MeshWall) -> MeshWall:
         self.meshes.append(wall)
         if self._mc["mesh"].shape[0] != self._s["uid"].shape[0]:
             self._mc = self._empty_mesh_slots(self._s["uid"].shape[0])
@@ -1084,7 +997,7 @@ class Simulation:
         )
 
     @property
-    def walls(self) -> list[Any]:
+    def walls(self) -> list[Wall]:
         """Planes then meshes, in the order of the force sensors."""
         return list(self.planes) + list(self.meshes)
 
@@ -1742,7 +1655,7 @@ class Simulation:
         for k, mesh in enumerate(self.meshes):
             mg = g.create_group(str(k))
             meta = {}
-            for key, value in mesh.state_dict().items():
+            for key, value in mesh.to_dict().items():
                 if isinstance(value, np.ndarray):
                     mg.create_dataset(key, data=value)
                 else:
@@ -1839,8 +1752,6 @@ class Simulation:
     def _load_meshes(self, f: Any, mats: dict[str, Material], motions: dict[str, Any], path: Path) -> None:
         if "meshes" not in f:
             return
-        from .mesh import MeshWall
-
         g = f["meshes"]
         k = 0
         while str(k) in g:
@@ -1857,7 +1768,7 @@ class Simulation:
                     allowed=f"mesh {name!r} moved on a Python callable, which cannot be saved: "
                     f"re-attach it with Simulation.load(path, motions={{{name!r}: ...}})",
                 )
-            wall = MeshWall.from_state_dict(d, motion=motions.get(name), material=mats[meta["material"]])
+            wall = MeshWall.from_dict(d, motion=motions.get(name), material=mats[meta["material"]])
             self.meshes.append(wall)
             k += 1
         unknown = set(motions) - {m.name for m in self.meshes}
