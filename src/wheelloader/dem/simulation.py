@@ -10,7 +10,6 @@ Units: SI throughout (m, s, kg, N, Pa, rad).
 
 from __future__ import annotations
 
-import json
 import math
 import time as _wallclock
 from collections.abc import Sequence
@@ -23,8 +22,10 @@ import numpy as np
 
 from ..errors import InputError, SimulationError
 from . import _kernels as K
+from . import checkpoint
 from ._inputs import points as _points
 from ._inputs import vec3 as _vec3
+from .checkpoint import CHECKPOINT_FORMAT  # noqa: F401 - old import path
 from .clump import ClumpTemplate, quat_conjugate, quat_from_matrix, quat_multiply, quat_to_matrix
 from .contact import (
     ROLL_EPSD,
@@ -40,7 +41,6 @@ from .walls import ForceHistory, MeshWall, Plane, Wall
 
 __all__ = ["Box", "Plane", "ForceHistory", "Simulation"]
 
-CHECKPOINT_FORMAT = "wheelloader-dem-1"
 
 
 @dataclass(frozen=True)
@@ -1571,104 +1571,8 @@ class Simulation:
     # ------------------------------------------------------------------ checkpoint / restart
     def save(self, path: str | Path) -> Path:
         """Write the complete state to one HDF5 file; a run continued from it is bit-for-bit identical
-        to the unbroken run with the same thread count."""
-        import h5py
-
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with h5py.File(path, "w") as f:
-            f.attrs["format"] = CHECKPOINT_FORMAT
-            meta = {
-                "seed": self.seed,
-                "threads": self.threads,
-                "dt_user": self._dt_user,
-                "dt": self._dt,
-                "step_count": self.step_count,
-                "t_ref": self._t_ref,
-                "step_ref": self._step_ref,
-                "removed_count": self.removed_count,
-                "rigid": self._rigid,
-                "next_body": self._next_body,
-                "next_sphere": self._next_sphere,
-                "gravity": self.gravity.tolist(),
-                "dt_fraction": self.dt_fraction,
-                "sensor_every": self.sensor_every,
-                "max_impact_speed": self.max_impact_speed,
-                "skin": self._skin_user,
-                "overlap_tolerance": self.overlap_tolerance,
-                "domain": {
-                    "lo": self.domain.lo.tolist(),
-                    "hi": self.domain.hi.tolist(),
-                    "periodic": list(self.domain.periodic),
-                },
-                "materials": [m.to_dict() for m in self.materials],
-                "interactions": [[i, j, inter.to_dict()] for (i, j), inter in self._interactions.items()],
-                "rng": self._rng.bit_generator.state,
-                "planes": [
-                    {
-                        "name": p.name,
-                        "point": p.point.tolist(),
-                        "normal": p.normal.tolist(),
-                        "material": p.material.name,
-                        "reference_point": p.reference_point.tolist(),
-                    }
-                    for p in self.planes
-                ],
-            }
-            f.attrs["meta"] = json.dumps(meta)
-            for group, data in (("spheres", self._s), ("bodies", self._b), ("list", self._list)):
-                g = f.create_group(group)
-                for k, v in data.items():
-                    g.create_dataset(k, data=v)
-            g = f.create_group("state")
-            for name in (
-                "_flags",
-                "_bounds",
-                "_row_of_uid",
-                "_p_ht",
-                "_p_hr",
-                "_p_flag",
-                "_wall_acc",
-                "_wall_last",
-            ):
-                g.create_dataset(name, data=getattr(self, name))
-            g = f.create_group("templates")
-            for k, t in enumerate(self.templates):
-                tg = g.create_group(str(k))
-                tg.create_dataset("offsets", data=t.offsets)
-                tg.create_dataset("radii", data=t.radii)
-                tg.attrs["name"] = t.name
-            g = f.create_group("walls")
-            for w, wall in enumerate(self.walls):
-                wg = g.create_group(str(w))
-                wg.attrs["name"] = wall.name
-                wg.create_dataset("time", data=wall.history.time)
-                wg.create_dataset("force", data=wall.history.force)
-                wg.create_dataset("torque", data=wall.history.torque)
-            self._save_meshes(f)
-        return path
-
-    def _save_meshes(self, f: Any) -> None:
-        if not self.meshes:
-            return
-        g = f.create_group("meshes")
-        for k, mesh in enumerate(self.meshes):
-            mg = g.create_group(str(k))
-            meta = {}
-            for key, value in mesh.to_dict().items():
-                if isinstance(value, np.ndarray):
-                    mg.create_dataset(key, data=value)
-                else:
-                    meta[key] = value
-            meta["material"] = mesh.material.name
-            mg.attrs["meta"] = json.dumps(meta)
-        for key, value in self._mc.items():
-            g.create_dataset("slot_" + key, data=value)
-        g.create_dataset("cand_off", data=self._cand_off)
-        g.create_dataset("cand_tri", data=self._cand_tri)
-        if self._mesh_geom is not None:
-            for key, value in self._mesh_geom.items():
-                g.create_dataset("geom_" + key, data=value)
+        to the unbroken run with the same thread count (see :mod:`wheelloader.dem.checkpoint`)."""
+        return checkpoint.save(self, path)
 
     @classmethod
     def load(
@@ -1680,112 +1584,7 @@ class Simulation:
         again as ``motions={"mesh name": PrescribedMotion.from_callable(f)}`` (the loader names
         any that are missing).
         """
-        import h5py
-
-        path = Path(path)
-        if not path.exists():
-            raise InputError(field="path", value=str(path), allowed="the checkpoint file must exist")
-        with h5py.File(path, "r") as f:
-            if f.attrs.get("format") != CHECKPOINT_FORMAT:
-                raise InputError(
-                    field="format",
-                    value=f.attrs.get("format"),
-                    source=str(path),
-                    allowed=f"must be a {CHECKPOINT_FORMAT} checkpoint",
-                )
-            meta = json.loads(f.attrs["meta"])
-            dom = meta["domain"]
-            sim = cls(
-                Box(dom["lo"], dom["hi"], dom["periodic"]),
-                gravity=meta["gravity"],
-                seed=meta["seed"],
-                skin=meta["skin"],
-                dt_fraction=meta["dt_fraction"],
-                sensor_every=meta["sensor_every"],
-                max_impact_speed=meta["max_impact_speed"],
-                threads=threads if threads is not None else meta["threads"],
-                overlap_tolerance=meta["overlap_tolerance"],
-            )
-            sim.materials = [Material.from_dict(m) for m in meta["materials"]]
-            sim._interactions = {
-                (int(i), int(j)): Interaction.from_dict(d) for i, j, d in meta["interactions"]
-            }
-            sim._rng.bit_generator.state = meta["rng"]
-            for k in ("step_count", "removed_count", "next_body", "next_sphere"):
-                setattr(sim, k if k in ("step_count", "removed_count") else "_" + k, int(meta[k]))
-            sim._dt_user, sim._dt = meta["dt_user"], meta["dt"]
-            sim._t_ref, sim._step_ref, sim._rigid = (
-                float(meta["t_ref"]),
-                int(meta["step_ref"]),
-                bool(meta["rigid"]),
-            )
-            sim._s = {k: np.ascontiguousarray(f["spheres"][k][()]) for k in f["spheres"]}
-            sim._b = {k: np.ascontiguousarray(f["bodies"][k][()]) for k in f["bodies"]}
-            sim._list = {k: np.ascontiguousarray(f["list"][k][()]) for k in f["list"]}
-            for name in f["state"]:
-                setattr(sim, name, np.ascontiguousarray(f["state"][name][()]))
-            sim.templates = [
-                ClumpTemplate(
-                    f["templates"][str(k)]["offsets"][()],
-                    f["templates"][str(k)]["radii"][()],
-                    name=str(f["templates"][str(k)].attrs["name"]),
-                )
-                for k in range(len(f["templates"]))
-            ]
-            mats = {m.name: m for m in sim.materials}
-            for p in meta["planes"]:
-                sim.planes.append(
-                    Plane(p["point"], p["normal"], mats[p["material"]], p["name"], p["reference_point"])
-                )
-            sim._load_meshes(f, mats, motions or {}, path)
-            for w, wall in enumerate(sim.walls):
-                wg = f["walls"][str(w)]
-                if isinstance(wall, Plane):
-                    wall.history.record(wg["time"][()], wg["force"][()], wg["torque"][()])
-                wall.force = sim._wall_last[w, :3].copy()
-                wall.torque = sim._wall_last[w, 3:].copy()
-        if sim.threads != meta["threads"]:
-            sim._flags[K.F_FORCE_REBUILD] = 1  # new thread partition; results are no longer bit-identical
-        sim._invalidate_order()
-        return sim
-
-    def _load_meshes(self, f: Any, mats: dict[str, Material], motions: dict[str, Any], path: Path) -> None:
-        if "meshes" not in f:
-            return
-        g = f["meshes"]
-        k = 0
-        while str(k) in g:
-            mg = g[str(k)]
-            meta = json.loads(mg.attrs["meta"])
-            d = {key: mg[key][()] for key in mg}
-            d.update(meta)
-            name = meta["name"]
-            if meta.get("motion_kind") == "callable" and name not in motions:
-                raise InputError(
-                    field=f"motions[{name!r}]",
-                    value=None,
-                    source=str(path),
-                    allowed=f"mesh {name!r} moved on a Python callable, which cannot be saved: "
-                    f"re-attach it with Simulation.load(path, motions={{{name!r}: ...}})",
-                )
-            wall = MeshWall.from_dict(d, motion=motions.get(name), material=mats[meta["material"]])
-            self.meshes.append(wall)
-            k += 1
-        unknown = set(motions) - {m.name for m in self.meshes}
-        if unknown:
-            raise InputError(
-                field="motions",
-                value=sorted(unknown),
-                source=str(path),
-                allowed=f"names must be meshes of the checkpoint: {[m.name for m in self.meshes]}",
-            )
-        self._mc = {key[5:]: np.ascontiguousarray(g[key][()]) for key in g if key.startswith("slot_")}
-        self._cand_off = np.ascontiguousarray(g["cand_off"][()])
-        self._cand_tri = np.ascontiguousarray(g["cand_tri"][()])
-        if "geom_tris_body" in g:
-            self._mesh_geom = {
-                key[5:]: np.ascontiguousarray(g[key][()]) for key in g if key.startswith("geom_")
-            }
+        return checkpoint.load(cls, path, motions, threads)
 
     def __repr__(self) -> str:
         return (
