@@ -134,6 +134,31 @@ def test_progress_run_reaches_the_requested_time(glass):
     sim.run(0.05, progress=True)
     assert sim.step_count == 500
     assert sim.particles.velocities[0, 2] == pytest.approx(-9.81 * 0.05, rel=1e-9)
+    assert sim.reporters == []  # the progress bar is attached for the run only
+
+
+def test_progress_bar_is_a_reporter_and_leaves_the_run_bit_identical(glass):
+    """Truth: the compiled loop gives the same bits however a run is cut into pieces."""
+    from wheelloader.dem.reporters import ProgressReporter, Reporter
+
+    runs = []
+    for progress in (False, True):
+        sim = _mixed_bed(glass)
+        sim.run(0.02, progress=progress)
+        runs.append((sim.step_count, sim.particles.positions, sim.walls[0].history.force))
+    assert runs[0][0] == runs[1][0] == 1000
+    np.testing.assert_array_equal(runs[0][1], runs[1][1])
+    np.testing.assert_array_equal(runs[0][2], runs[1][2])
+    # attached by hand, as OpenMM's simulation.reporters: it reports where the loop stops for it
+    sim = _mixed_bed(glass)
+    bar = ProgressReporter(600, sim.time, sim.time + 600 * sim.dt, first_step=0)
+    bar.every_steps = 150
+    assert isinstance(bar, Reporter)
+    seen = []
+    bar.write = lambda s: seen.append(s.step_count)
+    sim.reporters.append(bar)
+    sim.step(600)
+    assert seen == [0, 150, 300, 450, 600]
 
 
 @pytest.mark.parametrize(

@@ -11,7 +11,6 @@ Units: SI throughout (m, s, kg, N, Pa, rad).
 from __future__ import annotations
 
 import math
-import time as _wallclock
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,6 +36,7 @@ from .contact import (
     interaction_table,
     rayleigh_time,
 )
+from .reporters import ProgressReporter, Reporter, write_snapshot
 from .walls import ForceHistory, MeshWall, Plane, Wall
 
 __all__ = ["Box", "Plane", "ForceHistory", "Simulation"]
@@ -1345,7 +1345,8 @@ class Simulation:
         self._keep_bodies(order)
 
     def run(self, duration: float, progress: bool = True) -> None:
-        """Advance by ``duration`` [s] (rounded to whole steps) with a progress bar (rich)."""
+        """Advance by ``duration`` [s] (rounded to whole steps); ``progress`` attaches a
+        :class:`~wheelloader.dem.reporters.ProgressReporter` (rich bar) for the run."""
         try:
             d = float(duration)
         except (TypeError, ValueError):
@@ -1357,33 +1358,13 @@ class Simulation:
         if not progress:
             self._advance(n)
             return
-        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
-
-        t_end = self.time + n * self.dt
-        with Progress(
-            TextColumn("DEM"),
-            BarColumn(),
-            TextColumn("t = {task.fields[t]:.4g} / {task.fields[te]:.4g} s"),
-            TextColumn("{task.fields[rate]:.3g} steps/s"),
-            TimeRemainingColumn(),
-            transient=True,
-        ) as bar:
-            task = bar.add_task("run", total=n, t=self.time, te=t_end, rate=0.0)
-            done = 0
-            chunk = 200
-            t0 = _wallclock.perf_counter()
-            while done < n:
-                k = min(chunk, n - done)
-                c0 = _wallclock.perf_counter()
-                self._advance(k)
-                elapsed = _wallclock.perf_counter() - c0
-                done += k
-                # aim at about 0.3 s of wall time per progress update
-                if elapsed > 0:
-                    chunk = int(min(max(50, k * 0.3 / elapsed), 20000))
-                bar.update(
-                    task, completed=done, t=self.time, rate=done / max(_wallclock.perf_counter() - t0, 1e-9)
-                )
+        bar = ProgressReporter(n, self.time, self.time + n * self.dt, first_step=self.step_count)
+        self._writers.append(bar)
+        try:
+            with bar:
+                self._advance(n)
+        finally:
+            self._writers.remove(bar)
 
     def settle(
         self,
@@ -1531,42 +1512,23 @@ class Simulation:
         """Number of neighbour-list rebuilds so far."""
         return int(self._flags[K.F_TOTAL_REBUILDS])
 
-    # ------------------------------------------------------------------ output writers
-    def add_writer(self, writer: Any) -> None:
-        """Attach an output writer with ``due(step, time) -> bool`` and ``write(sim)`` (e.g. VTKWriter)."""
+    # ------------------------------------------------------------------ reporters
+    @property
+    def reporters(self) -> list[Reporter]:
+        """The attached reporters (the list itself: ``sim.reporters.append(VTKWriter(...))``);
+        each has ``due(step, time) -> bool`` and ``write(sim)``, see :mod:`wheelloader.dem.reporters`."""
+        return self._writers
+
+    def add_writer(self, writer: Reporter) -> None:
+        """Attach a reporter with ``due(step, time) -> bool`` and ``write(sim)`` (e.g. VTKWriter)."""
         if not (hasattr(writer, "due") and hasattr(writer, "write")):
             raise InputError(field="writer", value=writer, allowed="must have due(step, time) and write(sim)")
         self._writers.append(writer)
 
     def write_vtk(self, directory: str | Path, prefix: str = "frame") -> list[str]:
-        """Write the current particles and meshes as VTK files under ``directory``; returns the paths."""
-        from .vtk import write_mesh_vtk, write_particles_vtk
-
-        out = Path(directory)
-        out.mkdir(parents=True, exist_ok=True)
-        sp = self.spheres
-        files = [
-            write_particles_vtk(
-                str(out / f"{prefix}_particles_{self.step_count:08d}"),
-                sp.positions,
-                sp.radii,
-                {
-                    "radius": sp.radii,
-                    "velocity": sp.velocities,
-                    "angular_velocity": sp.angular_velocities,
-                    "body": sp.body.astype(np.float64),
-                    "contact_force_magnitude": sp.contact_force_magnitude,
-                },
-            )
-        ]
-        for mesh in self.meshes:
-            tris = mesh.triangles_world(self.time)
-            verts = tris.reshape(-1, 3)
-            faces = np.arange(verts.shape[0], dtype=np.int64).reshape(-1, 3)
-            files.append(
-                write_mesh_vtk(str(out / f"{prefix}_{mesh.name}_{self.step_count:08d}"), verts, faces)
-            )
-        return files
+        """Write the current particles and meshes as VTK files under ``directory``; returns the paths
+        (:func:`wheelloader.dem.reporters.write_snapshot`)."""
+        return write_snapshot(self, directory, prefix)
 
     # ------------------------------------------------------------------ checkpoint / restart
     def save(self, path: str | Path) -> Path:
