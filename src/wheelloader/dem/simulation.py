@@ -21,11 +21,10 @@ import numpy as np
 
 from ..errors import InputError, SimulationError
 from . import _kernels as K
-from . import checkpoint
-from ._inputs import points as _points
+from . import checkpoint, particles
 from ._inputs import vec3 as _vec3
 from .checkpoint import CHECKPOINT_FORMAT  # noqa: F401 - old import path
-from .clump import ClumpTemplate, quat_conjugate, quat_from_matrix, quat_multiply, quat_to_matrix
+from .clump import ClumpTemplate, quat_to_matrix
 from .contact import (
     ROLL_EPSD,
     Interaction,
@@ -36,6 +35,7 @@ from .contact import (
     interaction_table,
     rayleigh_time,
 )
+from .particles import ParticleView, SphereView
 from .reporters import ProgressReporter, Reporter, write_snapshot
 from .walls import ForceHistory, MeshWall, Plane, Wall
 
@@ -72,125 +72,9 @@ class Box:
         return self.hi - self.lo
 
 
-class _Particles:
-    """Rigid bodies (spheres and clumps) in id order; every property returns a copy."""
-
-    def __init__(self, sim: Simulation) -> None:
-        self._sim = sim
-
-    def _get(self, key: str) -> np.ndarray:
-        sim = self._sim
-        order = sim._body_order()
-        if not sim._rigid and key in ("pos", "vel", "omg"):
-            return sim._s[key][order].copy()  # plain spheres: sphere i is body i
-        return sim._b[key][order].copy()
-
-    @property
-    def ids(self) -> np.ndarray:
-        """Particle ids (int64, ascending)."""
-        return self._get("uid")
-
-    @property
-    def positions(self) -> np.ndarray:
-        """Centres of mass [m] (n,3)."""
-        return self._get("pos")
-
-    @property
-    def velocities(self) -> np.ndarray:
-        """Centre-of-mass velocities [m/s] (n,3)."""
-        return self._get("vel")
-
-    @property
-    def angular_velocities(self) -> np.ndarray:
-        """World-frame angular velocities [rad/s] (n,3)."""
-        return self._get("omg")
-
-    @property
-    def orientations(self) -> np.ndarray:
-        """Orientation quaternions (w, x, y, z) of the template frame (n,4); identity for plain
-        spheres (their orientation is not integrated)."""
-        sim = self._sim
-        order = sim._body_order()
-        if not sim._rigid:
-            q = np.zeros((order.size, 4))
-            q[:, 0] = 1.0
-            return q
-        q = sim._b["q"][order]
-        qref = sim._b["qref"][order]
-        return quat_multiply(q, quat_conjugate(qref))
-
-    @property
-    def masses(self) -> np.ndarray:
-        """Masses [kg] (n,)."""
-        return self._get("mass")
-
-    @property
-    def principal_inertia(self) -> np.ndarray:
-        """Principal moments of inertia about the centre of mass [kg m^2] (n,3)."""
-        return self._get("inertia")
-
-    @property
-    def angular_momenta(self) -> np.ndarray:
-        """World-frame angular momenta about the centres of mass [kg m^2/s] (n,3)."""
-        sim = self._sim
-        order = sim._body_order()
-        if sim._rigid:
-            return sim._b["L"][order].copy()
-        return sim._s["omg"][order] * sim._b["inertia"][order]
-
-    def __len__(self) -> int:
-        return int(self._sim._b["uid"].shape[0])
-
-
-class _Spheres:
-    """Constituent spheres, ordered by particle id then sphere; every property returns a copy."""
-
-    def __init__(self, sim: Simulation) -> None:
-        self._sim = sim
-
-    def _get(self, key: str) -> np.ndarray:
-        sim = self._sim
-        return sim._s[key][sim._sphere_order()].copy()
-
-    @property
-    def positions(self) -> np.ndarray:
-        """Sphere centres [m] (n,3)."""
-        return self._get("pos")
-
-    @property
-    def radii(self) -> np.ndarray:
-        """Radii [m] (n,)."""
-        return self._get("rad")
-
-    @property
-    def velocities(self) -> np.ndarray:
-        """Sphere-centre velocities [m/s] (n,3)."""
-        return self._get("vel")
-
-    @property
-    def angular_velocities(self) -> np.ndarray:
-        """Angular velocities [rad/s] (n,3) (the body's, for clump spheres)."""
-        return self._get("omg")
-
-    @property
-    def body(self) -> np.ndarray:
-        """Id of the particle each sphere belongs to (n,) int64."""
-        sim = self._sim
-        order = sim._sphere_order()
-        return sim._b["uid"][sim._s["body"][order]].copy()
-
-    @property
-    def contact_force_magnitude(self) -> np.ndarray:
-        """Magnitude of the net contact force on each sphere in the last step [N] (n,)."""
-        return np.linalg.norm(self._get("force"), axis=1)
-
-    @property
-    def forces(self) -> np.ndarray:
-        """Net contact force on each sphere in the last step (gravity excluded) [N] (n,3)."""
-        return self._get("force")
-
-    def __len__(self) -> int:
-        return int(self._sim._s["uid"].shape[0])
+# former names of the views, kept for scripts that import them
+_Particles = ParticleView
+_Spheres = SphereView
 
 
 _SPHERE_KEYS_F3 = ("pos", "vel", "omg", "force", "torque", "ref", "off")
@@ -481,70 +365,12 @@ class Simulation:
         self._dt = v
 
     # ------------------------------------------------------------------ adding particles
+    # (the work is in wheelloader.dem.particles; these are the methods scripts call)
     def _check_overlaps(self, pos: np.ndarray, rad: np.ndarray, body: np.ndarray, name: str) -> None:
-        """Reject overlaps beyond the tolerance among the new spheres and with existing ones."""
-        from scipy.spatial import cKDTree
-
-        all_pos = np.concatenate([self._s["pos"], pos])
-        all_rad = np.concatenate([self._s["rad"], rad])
-        all_body = np.concatenate([self._s["body"] + 0, body + 10**15])
-        n_old = self._s["pos"].shape[0]
-        if all_pos.shape[0] < 2:
-            return
-        wrapped, boxsize = self._periodic_coordinates(all_pos, float(all_rad.max()))
-        tree = cKDTree(wrapped, boxsize=boxsize)
-        pairs = tree.query_pairs(2.0 * float(all_rad.max()), output_type="ndarray")
-        if pairs.size == 0:
-            return
-        pairs = pairs[(pairs[:, 0] >= n_old) | (pairs[:, 1] >= n_old)]
-        pairs = pairs[all_body[pairs[:, 0]] != all_body[pairs[:, 1]]]
-        if pairs.size == 0:
-            return
-        d = wrapped[pairs[:, 0]] - wrapped[pairs[:, 1]]
-        if boxsize is not None:
-            d -= boxsize * np.round(d / boxsize)
-        dist = np.linalg.norm(d, axis=1)
-        rmin = np.minimum(all_rad[pairs[:, 0]], all_rad[pairs[:, 1]])
-        overlap = all_rad[pairs[:, 0]] + all_rad[pairs[:, 1]] - dist
-        bad = np.flatnonzero(overlap > self.overlap_tolerance * rmin)
-        if bad.size:
-            p = pairs[bad[0]]
-            k = int(max(p) - n_old)
-            raise InputError(
-                field=f"{name}[{k}]",
-                value=all_pos[max(p)].tolist(),
-                allowed=f"initial overlaps must not exceed {self.overlap_tolerance:g} x the smaller "
-                f"radius (overlap here {overlap[bad[0]]:.3g} m)",
-            )
+        particles.check_overlaps(self, pos, rad, body, name)
 
     def _append(self, sph: dict[str, np.ndarray], bod: dict[str, np.ndarray]) -> np.ndarray:
-        nb_old = self._b["uid"].shape[0]
-        sph["body"] = sph["body"] + nb_old
-        for k in self._s:
-            if k in _RIGID_SPHERE_KEYS and not self._rigid:
-                continue  # plain-sphere runs do not store rigid-body state (memory)
-            self._s[k] = np.ascontiguousarray(np.concatenate([self._s[k], sph[k]]))
-        for k in self._b:
-            if k in _RIGID_BODY_KEYS and not self._rigid:
-                continue
-            self._b[k] = np.ascontiguousarray(np.concatenate([self._b[k], bod[k]]))
-        n = self._s["uid"].shape[0]
-        for name in ("_p_ht", "_p_hr"):
-            old = getattr(self, name)
-            if old.shape[0] > 0:
-                new = np.zeros((old.shape[0], n, 3))
-                new[:, : old.shape[1]] = old
-                setattr(self, name, new)
-        if self.meshes:
-            extra = self._empty_mesh_slots(n - self._mc["mesh"].shape[0])
-            self._mc = {k: np.ascontiguousarray(np.concatenate([self._mc[k], extra[k]])) for k in self._mc}
-        self._flags[K.F_MESH_REBUILD] = 1
-        self._grow_uid_map()
-        self._flags[K.F_FORCE_REBUILD] = 1
-        self._invalidate_order()
-        if self._dt_user is None:
-            self._dt = None
-        return bod["uid"].copy()
+        return particles.append(self, sph, bod)
 
     def _grow_uid_map(self) -> None:
         need = self._next_sphere + 1
@@ -552,15 +378,6 @@ class Simulation:
             grown = np.full(max(need, 2 * self._row_of_uid.shape[0]), -1, dtype=np.int64)
             grown[: self._row_of_uid.shape[0]] = self._row_of_uid
             self._row_of_uid = grown
-
-    def _kinematics(self, n: int, velocities: Any, angular_velocities: Any) -> tuple[np.ndarray, np.ndarray]:
-        vel = np.zeros((n, 3)) if velocities is None else _points("velocities", velocities, n)
-        omg = (
-            np.zeros((n, 3))
-            if angular_velocities is None
-            else _points("angular_velocities", angular_velocities, n)
-        )
-        return vel, omg
 
     def add_spheres(
         self,
@@ -570,63 +387,12 @@ class Simulation:
         velocities: Any = None,
         angular_velocities: Any = None,
     ) -> np.ndarray:
-        """Add plain spheres: ``positions`` (n,3) [m], ``radii`` (n,) or scalar [m].
+        """Add plain spheres: ``positions`` (n,3) [m], ``radii`` (n,) or scalar [m], optional
+        ``velocities`` (n,3) [m/s] and ``angular_velocities`` (n,3) [rad/s].
 
         Returns the new particle ids (n,) int64.
         """
-        pos = _points("positions", positions)
-        n = pos.shape[0]
-        try:
-            rad = np.broadcast_to(np.asarray(radii, dtype=np.float64), (n,)).copy()
-        except ValueError:
-            raise InputError(
-                field="radii", value=np.shape(radii), allowed=f"must be a scalar or shape ({n},)"
-            ) from None
-        bad = np.flatnonzero(~(rad > 0.0) | ~np.isfinite(rad))
-        if bad.size:
-            raise InputError(
-                field=f"radii[{bad[0]}]", value=float(rad[bad[0]]), allowed="must be finite and > 0 m"
-            )
-        vel, omg = self._kinematics(n, velocities, angular_velocities)
-        k = self._material_index(material)
-        self._check_overlaps(pos, rad, np.arange(n), "positions")
-        mass = material.density * 4.0 / 3.0 * math.pi * rad**3
-        inertia = 0.4 * mass * rad**2
-        sph = self._empty_spheres(n)
-        sph.update(
-            pos=pos.copy(),
-            vel=vel,
-            omg=omg,
-            ref=pos.copy(),
-            rad=rad,
-            meff=mass,
-            ieff=inertia,
-            invm=1.0 / mass,
-            invI=1.0 / inertia,
-            mat=np.full(n, k, dtype=np.int64),
-            uid=np.arange(self._next_sphere, self._next_sphere + n, dtype=np.int64),
-            body=np.arange(n, dtype=np.int64),
-        )
-        bod = self._empty_bodies(n)
-        bod.update(
-            pos=pos.copy(),
-            vel=vel.copy(),
-            omg=omg.copy(),
-            L=omg * inertia[:, None],
-            invI=np.repeat(1.0 / inertia[:, None], 3, axis=1),
-            inertia=np.repeat(inertia[:, None], 3, axis=1),
-            invm=1.0 / mass,
-            mass=mass,
-            scale=rad.copy(),
-            uid=np.arange(self._next_body, self._next_body + n, dtype=np.int64),
-            nsph=np.ones(n, dtype=np.int64),
-            template=np.full(n, -1, dtype=np.int64),
-        )
-        bod["q"][:, 0] = 1.0
-        bod["qref"][:, 0] = 1.0
-        self._next_sphere += n
-        self._next_body += n
-        return self._append(sph, bod)
+        return particles.add_spheres(self, positions, radii, material, velocities, angular_velocities)
 
     def add_clumps(
         self,
@@ -641,100 +407,12 @@ class Simulation:
         """Add multi-sphere clumps of ``template`` with centres of mass at ``positions`` (n,3) [m].
 
         ``orientations`` (n,4) w-x-y-z quaternions of the template frame (default identity),
-        ``scale`` scalar or (n,) size factor, ``angular_velocities`` world frame [rad/s].
-        Returns the new particle ids.
+        ``scale`` scalar or (n,) size factor, ``velocities`` [m/s], ``angular_velocities``
+        world frame [rad/s]. Returns the new particle ids.
         """
-        if not isinstance(template, ClumpTemplate):
-            raise InputError(field="template", value=template, allowed="must be a dem.ClumpTemplate")
-        pos = _points("positions", positions)
-        n = pos.shape[0]
-        try:
-            sc = np.broadcast_to(np.asarray(scale, dtype=np.float64), (n,)).copy()
-        except ValueError:
-            raise InputError(
-                field="scale", value=np.shape(scale), allowed=f"must be a scalar or shape ({n},)"
-            ) from None
-        bad = np.flatnonzero(~(sc > 0.0) | ~np.isfinite(sc))
-        if bad.size:
-            raise InputError(
-                field=f"scale[{bad[0]}]", value=float(sc[bad[0]]), allowed="must be finite and > 0"
-            )
-        if orientations is None:
-            qu = np.zeros((n, 4))
-            qu[:, 0] = 1.0
-        else:
-            try:
-                qu = np.array(orientations, dtype=np.float64).reshape(n, 4)
-            except ValueError:
-                raise InputError(
-                    field="orientations", value=np.shape(orientations), allowed=f"must have shape ({n}, 4)"
-                ) from None
-            norm = np.linalg.norm(qu, axis=1)
-            bad = np.flatnonzero(~(norm > 0.0) | ~np.isfinite(norm))
-            if bad.size:
-                raise InputError(
-                    field=f"orientations[{bad[0]}]",
-                    value=qu[bad[0]].tolist(),
-                    allowed="must be a finite non-zero quaternion (w, x, y, z)",
-                )
-            qu = qu / norm[:, None]
-        vel, omg = self._kinematics(n, velocities, angular_velocities)
-        k = self._material_index(material)
-        if template not in self.templates:
-            self.templates.append(template)
-        tid = self.templates.index(template)
-        self._become_rigid()
-        props = template.properties
-        qref = quat_from_matrix(props.axes)
-        q = quat_multiply(qu, qref[None, :])
-        rot = quat_to_matrix(q)
-        ks = template.radii.size
-        off_unit = template.body_offsets(1.0)
-        mass = material.density * props.volume * sc**3
-        inertia = material.density * props.principal_moments[None, :] * sc[:, None] ** 5
-        off = (off_unit[None, :, :] * sc[:, None, None]).reshape(n * ks, 3)
-        spos = (pos[:, None, :] + np.einsum("nij,nkj->nki", rot, off.reshape(n, ks, 3))).reshape(n * ks, 3)
-        rad = (template.radii[None, :] * sc[:, None]).ravel()
-        self._check_overlaps(spos, rad, np.repeat(np.arange(n), ks), "positions")
-        # world angular momentum L = R I R^T w
-        L = np.einsum("nij,nj->ni", rot, inertia * np.einsum("nji,nj->ni", rot, omg))
-        sph = self._empty_spheres(n * ks)
-        body = np.repeat(np.arange(n, dtype=np.int64), ks)
-        sph.update(
-            pos=spos,
-            ref=spos.copy(),
-            off=off,
-            rad=rad,
-            meff=mass[body],
-            ieff=inertia.min(axis=1)[body],
-            invm=1.0 / mass[body],
-            invI=1.0 / inertia.min(axis=1)[body],
-            mat=np.full(n * ks, k, dtype=np.int64),
-            uid=np.arange(self._next_sphere, self._next_sphere + n * ks, dtype=np.int64),
-            body=body,
+        return particles.add_clumps(
+            self, template, positions, material, orientations, scale, velocities, angular_velocities
         )
-        sph["omg"] = omg[body]
-        sph["vel"] = vel[body] + np.cross(omg[body], spos - pos[body])
-        bod = self._empty_bodies(n)
-        bod.update(
-            pos=pos.copy(),
-            vel=vel,
-            L=L,
-            omg=omg.copy(),
-            invI=1.0 / inertia,
-            inertia=inertia,
-            invm=1.0 / mass,
-            mass=mass,
-            scale=sc,
-            q=q,
-            qref=np.repeat(qref[None, :], n, axis=0),
-            uid=np.arange(self._next_body, self._next_body + n, dtype=np.int64),
-            nsph=np.full(n, ks, dtype=np.int64),
-            template=np.full(n, tid, dtype=np.int64),
-        )
-        self._next_sphere += n * ks
-        self._next_body += n
-        return self._append(sph, bod)
 
     def fill(
         self,
@@ -754,90 +432,27 @@ class Simulation:
         Give ``count`` (number of particles) or ``volume`` (target solid volume [m^3]).
         Spheres: ``radius`` [m] as a number or a size distribution (``dem.Uniform`` ...).
         Clumps: ``template`` with ``size_distribution`` of scale factors (default 1) and
-        uniformly random orientations. Reproducible by ``seed`` (default: the simulation's
-        generator). Particles do not overlap existing ones. If the region is full, fewer are
-        placed and a warning says how many. Returns the new particle ids.
+        uniformly random orientations. ``velocity`` (3,) [m/s] of every new particle.
+        Reproducible by ``seed`` (default: the simulation's generator). Particles do not
+        overlap existing ones. If the region is full, fewer are placed and a warning says how
+        many. Returns the new particle ids.
         """
-        import warnings
-
-        from .distributions import Constant, SizeDistribution
-        from .insertion import Region, count_for_volume, random_loose_packing, random_quaternions
-
-        if not isinstance(region, Region):
-            raise InputError(
-                field="region", value=region, allowed="must be a dem BoxRegion, CylinderRegion or MeshRegion"
-            )
-        if material is None:
-            raise InputError(field="material", value=None, allowed="fill needs a dem.Material")
-        if (count is None) == (volume is None):
-            raise InputError(
-                field="count", value=(count, volume), allowed="give exactly one of count or volume"
-            )
-        rng = self._rng if seed is None else np.random.default_rng(seed)
-        dist = size_distribution
-        if template is None:
-            if dist is None:
-                dist = radius
-            if dist is None:
-                raise InputError(
-                    field="radius", value=None, allowed="give radius (a number or a distribution) [m]"
-                )
-            unit_volume = 4.0 / 3.0 * math.pi
-        else:
-            if dist is None:
-                dist = Constant(1.0)
-            unit_volume = template.volume
-        if not isinstance(dist, SizeDistribution):
-            dist = Constant(float(dist))
-        if count is not None:
-            if int(count) < 1:
-                raise InputError(field="count", value=count, allowed="must be >= 1")
-            sizes = dist.sample(int(count), rng)
-        else:
-            if not (float(volume) > 0.0):
-                raise InputError(field="volume", value=volume, allowed="must be > 0 m^3")
-            _, sizes = count_for_volume(dist, unit_volume, float(volume), rng, return_sizes=True)
-        bounding = sizes * (template.bounding_radius if template is not None else 1.0)
-        pos, idx = random_loose_packing(
+        return particles.fill(
+            self,
             region,
-            bounding,
-            rng,
+            count=count,
+            volume=volume,
+            radius=radius,
+            template=template,
+            material=material,
+            size_distribution=size_distribution,
+            seed=seed,
+            velocity=velocity,
             max_attempts_per_particle=max_attempts_per_particle,
-            existing_positions=self._s["pos"],
-            existing_radii=self._s["rad"],
         )
-        if idx.size < sizes.size:
-            warnings.warn(
-                f"fill: the region is full, placed {idx.size} of {sizes.size} particles",
-                UserWarning,
-                stacklevel=2,
-            )
-        if idx.size == 0:
-            return np.zeros(0, dtype=np.int64)
-        vel = np.broadcast_to(_vec3("velocity", velocity), (idx.size, 3))
-        if template is None:
-            return self.add_spheres(pos, sizes[idx], material, velocities=vel)
-        q = random_quaternions(idx.size, rng)
-        return self.add_clumps(template, pos, material, orientations=q, scale=sizes[idx], velocities=vel)
 
     def _become_rigid(self) -> None:
-        """Switch to rigid-body integration (first clump): bodies take over the sphere state."""
-        if self._rigid:
-            return
-        b, s = self._b, self._s
-        n = s["uid"].shape[0]
-        b["pos"] = s["pos"].copy()
-        b["vel"] = s["vel"].copy()
-        b["omg"] = s["omg"].copy()
-        b["L"] = s["omg"] * b["inertia"]
-        b["force"] = s["force"].copy()
-        b["torque"] = s["torque"].copy()
-        b["invI"] = 1.0 / b["inertia"]
-        b["q"] = np.zeros((n, 4))
-        b["q"][:, 0] = 1.0
-        b["qref"] = b["q"].copy()
-        s["off"] = np.zeros((n, 3))
-        self._rigid = True
+        particles.become_rigid(self)
 
     # ------------------------------------------------------------------ walls
     def add_plane(
