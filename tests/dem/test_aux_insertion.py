@@ -248,7 +248,7 @@ def test_count_for_volume_polydisperse_hits_the_target():
 
 
 def test_demo_stage_fills_the_cylinder_to_the_requested_solid_volume(tmp_path):
-    from wheelloader.dem.insertion import demo_stage
+    from wheelloader.dem.demo import insertion_demo_stage as demo_stage
 
     res = demo_stage(tmp_path, quick=True)
     assert res["placed_count"] == res["requested_count"]

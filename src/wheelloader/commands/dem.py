@@ -97,68 +97,25 @@ def settle(
     json_out: bool = typer.Option(False, "--json", help="Machine-readable output."),
 ) -> None:
     """Pour spheres into a box (floor and four side planes) and let them settle."""
-    import time as wallclock
+    from ..dem import Interaction
+    from ..dem.demo import settle_spheres
 
-    import numpy as np
-
-    from ..dem import Box, Interaction, Simulation
-    from ..dem.insertion import BoxRegion
-    from ..errors import InputError
-
-    for name, value in (
-        ("--count", count),
-        ("--radius", radius),
-        ("--width", width),
-        ("--height", height),
-        ("--time", time),
-    ):
-        if not (value > 0 and math.isfinite(value)):
-            raise InputError(field=name, value=value, allowed="must be > 0")
-    t0 = wallclock.perf_counter()
-    mat = _material(density, poisson, None, youngs_modulus)
-    sim = Simulation(
-        Box((0, 0, -radius), (width, width, height + 4 * radius)), dt=dt, seed=seed, threads=threads
-    )
-    sim.set_interaction(
-        mat,
-        mat,
+    result = settle_spheres(
+        _material(density, poisson, None, youngs_modulus),
         Interaction(restitution, friction, rolling_friction=rolling_friction, rolling_model=rolling_model),
+        count=count,
+        radius=radius,
+        width=width,
+        height=height,
+        max_time=time,
+        dt=dt,
+        seed=seed,
+        threads=threads,
+        progress=not json_out,
     )
-    for k, (p, n) in enumerate(
-        [
-            ((0, 0, 0), (0, 0, 1)),
-            ((0, 0, 0), (1, 0, 0)),
-            ((width, 0, 0), (-1, 0, 0)),
-            ((0, 0, 0), (0, 1, 0)),
-            ((0, width, 0), (0, -1, 0)),
-        ]
-    ):
-        sim.add_plane(p, n, mat, name="floor" if k == 0 else f"side{k}")
-    sim.fill(BoxRegion((0, 0, 0), (width, width, height)), count=count, radius=radius, material=mat)
-    if dt is not None:
-        sim.dt = dt
-    result = sim.settle(time, ke_threshold_per_particle=1e-8, progress=not json_out)
-    tops = sim.spheres.positions[:, 2] + sim.spheres.radii
-    bed = float(np.percentile(tops, 95))
-    stats = sim.contact_statistics()
     if vtk is not None:
-        sim.write_vtk(vtk)
-    weight = float(sim.particles.masses.sum() * 9.81)
-    data = {
-        "particles": len(sim.particles),
-        "placed_fraction": len(sim.particles) / count,
-        "dt_s": sim.dt,
-        "simulated_time_s": sim.time,
-        "settled": bool(result["settled"]),
-        "kinetic_energy_per_particle_J": result["kinetic_energy_per_particle"],
-        "bed_height_m": bed,
-        "bulk_solid_fraction": float(sim.particles.masses.sum() / density) / (width * width * bed),
-        "coordination": stats["coordination"],
-        "floor_force_N": float(-sim.planes[0].force[2]),
-        "weight_N": weight,
-        "removed": sim.removed_count,
-        "wall_time_s": wallclock.perf_counter() - t0,
-    }
+        result.simulation.write_vtk(vtk)
+    data = result.to_dict()
     if json_out:
         print_json(data)
         return

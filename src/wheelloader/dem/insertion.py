@@ -614,48 +614,10 @@ def count_for_volume(
     return count
 
 
-def demo_stage(out_dir: Any, quick: bool = False) -> dict[str, Any]:
-    """Insertion demo: fill an upright cylinder (radius 0.15 m, height 0.3 m) with log-normal
-    spheres (median radius 4 mm, sigma 0.25, cut to 2.5-7 mm) by solid volume, packed by random
-    sequential addition, with random orientations; writes ``insertion_packing.vtu`` (radius,
-    orientation quaternion) and ``insertion.pvd`` into ``out_dir``.
+def __getattr__(name: str) -> Any:
+    # the insertion demo moved to wheelloader.dem.demo (demos out of engine modules)
+    if name == "demo_stage":
+        from .demo import insertion_demo_stage
 
-    Returns a JSON-able summary in SI units: requested and placed counts, the solid fraction
-    reached, the sampled and analytic mean radius [m] and the packing time [s].
-    ``quick=True`` fills a quarter of the height.
-    """
-    import time
-    from pathlib import Path
-
-    from wheelloader.dem.distributions import LogNormal
-    from wheelloader.dem.vtk import PVDCollection, write_particles_vtk
-
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    region = CylinderRegion((0.0, 0.0, 0.0), 0.15, 0.075 if quick else 0.3)
-    dist = LogNormal(0.004, 0.25, low=0.0025, high=0.007)
-    rng = np.random.default_rng(2024)
-    target = 0.30 * region.volume  # a loose fill: 30 % solids
-    count, radii = count_for_volume(dist, 4.0 / 3.0 * math.pi, target, rng, return_sizes=True)
-    t0 = time.perf_counter()
-    pos, idx = random_loose_packing(region, radii, rng)
-    elapsed = time.perf_counter() - t0
-    quats = random_quaternions(idx.size, rng)
-    vtu = write_particles_vtk(out / "insertion_packing", pos, radii[idx], {"orientation_w": quats[:, 0],
-                                                                           "orientation_xyz": quats[:, 1:]})
-    pvd = PVDCollection(out / "insertion.pvd")
-    pvd.add(0.0, vtu)
-    pvd.save()
-    solid = float(np.sum(4.0 / 3.0 * math.pi * radii[idx] ** 3))
-    return {
-        "region": repr(region),
-        "region_volume_m3": region.volume,
-        "requested_count": int(count),
-        "placed_count": int(idx.size),
-        "target_solid_fraction": 0.30,
-        "solid_fraction": solid / region.volume,
-        "mean_radius_sampled_m": float(radii.mean()),
-        "mean_radius_analytic_m": dist.mean(),
-        "packing_time_s": elapsed,
-        "files": [vtu, str(pvd.path)],
-    }
+        return insertion_demo_stage
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

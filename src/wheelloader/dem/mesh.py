@@ -799,111 +799,21 @@ def flat_grid_mesh(lo_xy: Any, hi_xy: Any, z: float, nx: int, ny: int) -> tuple[
     return vertices, faces
 
 
-# ============================================================================ walls (moved)
-# MeshWall, its history and its array checks live in wheelloader.dem.walls beside Plane;
-# imported lazily because walls imports the kernels above.
-_IN_WALLS = ("MeshWall", "MeshHistory", "_check_mesh_arrays")
+# ============================================================================ moved names
+# MeshWall, its history and its array checks live in wheelloader.dem.walls beside Plane, the
+# mesh demo in wheelloader.dem.demo; imported lazily because both import the kernels above.
+_MOVED = {
+    "MeshWall": ("walls", "MeshWall"),
+    "MeshHistory": ("walls", "MeshHistory"),
+    "_check_mesh_arrays": ("walls", "_check_mesh_arrays"),
+    "demo_stage": ("demo", "mesh_demo_stage"),
+}
 
 
 def __getattr__(name: str) -> Any:
-    if name in _IN_WALLS:
-        from . import walls
+    if name in _MOVED:
+        import importlib
 
-        return getattr(walls, name)
+        module, attr = _MOVED[name]
+        return getattr(importlib.import_module(f"wheelloader.dem.{module}"), attr)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-# ============================================================================ demo
-def demo_stage(out_dir: Any, quick: bool = False) -> dict[str, Any]:
-    """Mesh-wall demo: a glass sphere (radius 10 mm, e = 0.5) dropped 50 mm onto a shared vertex
-    of a 32-triangle flat mesh and, for reference, onto an infinite plane.
-
-    Writes into ``out_dir``: ``mesh_demo_floor.stl`` (the mesh), ``mesh_demo_drop.png`` (height
-    vs time for both walls). Returns SI values: rebound apex heights [m] on both walls, their
-    relative difference, the measured restitution vs that of the EDEM-damped Hertz impact, the
-    floor sensor's peak force [N], and the momentum balance over the run (floor impulse minus
-    weight impulse vs the sphere's final momentum) [N s]. ``quick`` uses a 5x larger step.
-    """
-    import pathlib
-
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from wheelloader import dem
-    from wheelloader.dem.contact import damping_ratio, hertz_restitution
-    from wheelloader.dem.stl import write_stl
-
-    out = pathlib.Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    radius, h0, g, e = 0.01, 0.06, 9.81, 0.5
-    dt = 1e-4 if quick else 2e-5
-    steps = int(round(0.28 / dt))
-    every = max(1, steps // 400)
-    vertices, faces = flat_grid_mesh((0.0, 0.0), (0.2, 0.2), 0.0, 4, 4)
-    stl_path = write_stl(out / "mesh_demo_floor.stl", vertices, faces)
-    runs: dict[str, Any] = {}
-    for kind in ("plane", "mesh"):
-        glass = dem.Material("glass", density=2500.0, poisson_ratio=0.25, youngs_modulus=1e7)
-        steel = dem.Material("steel", density=7850.0, poisson_ratio=0.3, youngs_modulus=2e11)
-        sim = dem.Simulation(
-            domain=dem.Box(lo=(-0.5, -0.5, -0.5), hi=(0.5, 0.5, 0.5)), gravity=(0, 0, -g), dt=dt
-        )
-        inter = dem.Interaction(restitution=e, static_friction=0.5)
-        sim.set_interaction(glass, steel, inter)
-        sim.set_interaction(glass, glass, inter)
-        sim.add_spheres([[0.1, 0.1, h0]], [radius], glass)  # (0.1, 0.1): a node shared by 6 triangles
-        if kind == "plane":
-            wall = sim.add_plane(point=(0, 0, 0), normal=(0, 0, 1), material=steel, name="floor")
-        else:
-            wall = sim.add_mesh(vertices, faces, steel, name="floor")
-        t, z, vz = [], [], []
-        for _ in range(steps // every):
-            sim.step(every)
-            t.append(sim.time)
-            z.append(float(sim.particles.positions[0, 2]))
-            vz.append(float(sim.particles.velocities[0, 2]))
-        z_arr, vz_arr = np.array(z), np.array(vz)
-        # first rebound: from the first upward sample to the next downward one
-        i_up = int(np.argmax(vz_arr > 0))
-        i_down = i_up + int(np.argmax(vz_arr[i_up:] < 0))
-        apex = float(z_arr[i_up : i_down + 1].max())
-        mass = float(sim.particles.masses[0])
-        # momentum balance over the whole run: floor impulse - weight impulse = m v_end
-        impulse = float(-wall.history.force[:, 2].sum() * sim.sensor_every * sim.dt)
-        runs[kind] = {
-            "t": np.array(t),
-            "z": z_arr,
-            "apex": apex,
-            "restitution": math.sqrt(max(apex - radius, 0.0) / (h0 - radius)),
-            "peak_force": float(np.max(np.abs(wall.history.force[:, 2]))),
-            "impulse_minus_weight": impulse - mass * g * sim.time,
-            "momentum_end": mass * vz_arr[-1],
-        }
-    fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(runs["plane"]["t"], runs["plane"]["z"] * 1e3, label="infinite plane", lw=3, alpha=0.5)
-    ax.plot(runs["mesh"]["t"], runs["mesh"]["z"] * 1e3, "--", label="32-triangle mesh (on a vertex)")
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("sphere centre height [mm]")
-    ax.legend()
-    fig.tight_layout()
-    png = out / "mesh_demo_drop.png"
-    fig.savefig(png, dpi=120)
-    plt.close(fig)
-    apex_p, apex_m = runs["plane"]["apex"], runs["mesh"]["apex"]
-    return {
-        "stage": "dem-mesh",
-        "drop_height_m": h0 - radius,
-        "time_step_s": dt,
-        "rebound_apex_plane_m": apex_p,
-        "rebound_apex_mesh_m": apex_m,
-        "rebound_relative_difference": abs(apex_m - apex_p) / apex_p,
-        "restitution_input": e,
-        "restitution_expected_hertz_ode": hertz_restitution(damping_ratio(e)),
-        "restitution_measured_mesh": runs["mesh"]["restitution"],
-        "peak_floor_force_mesh_N": runs["mesh"]["peak_force"],
-        "floor_impulse_minus_weight_impulse_Ns": runs["mesh"]["impulse_minus_weight"],
-        "sphere_momentum_at_end_Ns": runs["mesh"]["momentum_end"],
-        "files": [str(stl_path), str(png)],
-    }
