@@ -173,7 +173,7 @@ def run(steps: int = 20000, settle_steps: int = 100000, threads: int | None = No
         from bed_metrics import bed_metrics
 
         out["bed"] = bed_metrics(sim.spheres.positions, sim.spheres.radii)
-        out["bed"]["engine_contact_statistics"] = sim.contact_statistics()
+        out["bed"]["engine_contact_statistics"] = sim.contact_statistics().to_dict()
     if stretch in ("B", "both"):
         wall = timed_steps(sim, steps)
         out["bed_wall_s"] = wall

@@ -124,7 +124,7 @@ def test_elastic_gas_energy_conservation(glass, lattice):
     e0 = sim.kinetic_energy() + sim.elastic_energy()
     sim.step(10_000)
     e1 = sim.kinetic_energy() + sim.elastic_energy()
-    assert sim.contact_statistics()["particle_contacts"] >= 0
+    assert sim.contact_statistics().particle_contacts >= 0
     assert sim.neighbour_rebuilds > 5  # the gas really moved
     assert abs(e1 - e0) / e0 < 0.005
 
@@ -185,10 +185,12 @@ def test_time_step_auto_limit_and_rejection(glass):
     tr = rayleigh_time(R, glass.density, glass.shear_modulus, glass.poisson_ratio)
     assert sim.dt == pytest.approx(0.2 * tr)
     report = sim.time_step_report(impact_speed=2.0)
-    assert report["rayleigh_time"] == pytest.approx(tr)
+    assert report.rayleigh_time == pytest.approx(tr)
+    assert report["rayleigh_time"] == report.rayleigh_time  # item access of the former dict
+    assert report.to_dict()["recommended_dt"] == pytest.approx(0.2 * tr)
     m = glass.density * 4 / 3 * math.pi * R**3
     e_star = effective_youngs_modulus(glass.youngs_modulus, glass.poisson_ratio)
-    assert report["hertz_time"] == pytest.approx(2.87 * ((m / 2) ** 2 / (R / 2 * e_star**2 * 2.0)) ** 0.2)
+    assert report.hertz_time == pytest.approx(2.87 * ((m / 2) ** 2 / (R / 2 * e_star**2 * 2.0)) ** 0.2)
     with pytest.raises(InputError, match="stability limit"):
         sim.dt = 1.5 * tr
     sim.dt = 0.5 * tr
@@ -224,3 +226,22 @@ def test_periodic_slice_on_a_mesh_floor_spanning_the_period(glass, lattice):
     f_walls = floor.force[2] + sum(p.force[2] for p in sim.planes)
     assert f_walls == pytest.approx(-weight, rel=0.01)
     assert floor.force[2] < -0.8 * weight  # the mesh floor carries most of it
+
+
+def test_results_are_dataclasses_with_to_dict_and_the_former_item_access(glass):
+    from wheelloader.dem.diagnostics import ContactStatistics, SettleStatus
+
+    sim = dem.Simulation(dem.Box((-0.05, -0.05, -0.01), (0.05, 0.05, 0.1)), threads=1)
+    sim.set_interaction(glass, glass, dem.Interaction(0.3, 0.5))
+    sim.add_plane((0, 0, 0), (0, 0, 1), glass, name="floor")
+    sim.add_spheres([[0.0, 0.0, R + 1e-4]], R, glass)
+    status = sim.settle(0.3, ke_threshold_per_particle=1e-12, check_interval=0.02)
+    assert isinstance(status, SettleStatus) and status.settled and status["settled"]
+    assert 0.0 < status.time <= 0.3 + sim.dt
+    stats = sim.contact_statistics()
+    assert isinstance(stats, ContactStatistics)
+    # one sphere resting on the floor: one wall contact, no particle contact
+    assert stats.to_dict() == {"particle_contacts": 0, "wall_contacts": 1, "coordination": 0.0}
+    assert stats["wall_contacts"] == 1
+    with pytest.raises(KeyError):
+        stats["no such field"]

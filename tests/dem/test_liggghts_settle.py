@@ -68,4 +68,4 @@ def test_settled_bed_matches_liggghts_within_2_percent(tmp_path, case):
     for key in ("bed_height_m", "central_solid_fraction", "contacts_per_particle"):
         assert ours[key] == pytest.approx(ref["metrics"][key], rel=0.02), key
     # the engine's own contact statistics count the same overlaps
-    assert sim.contact_statistics()["coordination"] == pytest.approx(ours["contacts_per_particle"], rel=1e-12)
+    assert sim.contact_statistics().coordination == pytest.approx(ours["contacts_per_particle"], rel=1e-12)

@@ -35,7 +35,7 @@ from .walls import Plane
 
 __all__ = [
     "PourResult",
-    "SettleResult",
+    "SettledBed",
     "MeshDropResult",
     "InsertionResult",
     "steel",
@@ -134,9 +134,9 @@ def pour_clumps(out_dir: Path, quick: bool = False) -> PourResult:
         particles=len(sim.particles),
         bed_height=height,
         solid_fraction=solid / (width * width * height),
-        coordination=sim.contact_statistics()["coordination"],
+        coordination=sim.contact_statistics().coordination,
         simulated_time=sim.time,
-        settled=bool(result["settled"]),
+        settled=result.settled,
         removed=sim.removed_count,
         wall_time=time.perf_counter() - t0,
         output_dir=str(out),
@@ -150,7 +150,7 @@ def demo_stage(out_dir: Path, quick: bool = False) -> dict[str, Any]:
 
 # ============================================================================ sphere settle (CLI)
 @dataclass(frozen=True)
-class SettleResult(Result):
+class SettledBed(Result):
     """A sphere bed settled in a box (the output of ``wheelloader dem settle``), SI units.
 
     ``simulation`` (left out of ``to_dict``) is the settled :class:`Simulation`.
@@ -188,7 +188,7 @@ def settle_spheres(
     threads: int | None = None,
     ke_threshold_per_particle: float = 1e-8,
     progress: bool = False,
-) -> SettleResult:
+) -> SettledBed:
     """Fill ``count`` spheres of ``radius`` [m] into a ``width`` x ``width`` x ``height`` [m]
     box (floor and four side planes of the same ``material``) and settle them for at most
     ``max_time`` [s] (step ``dt`` [s], default 0.2 x the Rayleigh time)."""
@@ -213,16 +213,16 @@ def settle_spheres(
     result = sim.settle(max_time, ke_threshold_per_particle=ke_threshold_per_particle, progress=progress)
     bed = bed_height(sim)
     mass = float(sim.particles.masses.sum())
-    return SettleResult(
+    return SettledBed(
         particles=len(sim.particles),
         placed_fraction=len(sim.particles) / count,
         dt_s=sim.dt,
         simulated_time_s=sim.time,
-        settled=bool(result["settled"]),
-        kinetic_energy_per_particle_J=result["kinetic_energy_per_particle"],
+        settled=result.settled,
+        kinetic_energy_per_particle_J=result.kinetic_energy_per_particle,
         bed_height_m=bed,
         bulk_solid_fraction=mass / material.density / (width * width * bed),
-        coordination=sim.contact_statistics()["coordination"],
+        coordination=sim.contact_statistics().coordination,
         floor_force_N=float(-sim.planes[0].force[2]),
         weight_N=mass * GRAVITY,
         removed=sim.removed_count,

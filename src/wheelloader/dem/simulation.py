@@ -21,7 +21,7 @@ import numpy as np
 
 from ..errors import InputError, SimulationError
 from . import _kernels as K
-from . import checkpoint, particles
+from . import checkpoint, diagnostics, particles
 from ._inputs import vec3 as _vec3
 from .checkpoint import CHECKPOINT_FORMAT  # noqa: F401 - old import path
 from .clump import ClumpTemplate, quat_to_matrix
@@ -29,12 +29,10 @@ from .contact import (
     ROLL_EPSD,
     Interaction,
     Material,
-    effective_mass,
-    effective_radius,
-    hertz_contact_time,
     interaction_table,
     rayleigh_time,
 )
+from .diagnostics import ContactStatistics, SettleStatus, TimeStepReport
 from .particles import ParticleView, SphereView
 from .reporters import ProgressReporter, Reporter, write_snapshot
 from .walls import ForceHistory, MeshWall, Plane, Wall
@@ -313,27 +311,10 @@ class Simulation:
                 best = min(best, rayleigh_time(r, m.density, m.shear_modulus, m.poisson_ratio))
         return best
 
-    def time_step_report(self, impact_speed: float | None = None) -> dict[str, float]:
-        """Rayleigh time, recommended and current step, Hertz time at the largest impact speed [s]."""
-        v = self.max_impact_speed if impact_speed is None else float(impact_speed)
-        tr = self.rayleigh_time()
-        sel = int(np.argmin(self._s["rad"]))
-        m = self.materials[int(self._s["mat"][sel])]
-        r = float(self._s["rad"][sel])
-        mass = m.density * 4.0 / 3.0 * math.pi * r**3
-        tab = self._get_tables()
-        k = int(self._s["mat"][sel])
-        th = hertz_contact_time(
-            effective_mass(mass, mass), effective_radius(r, r), float(tab["e_star"][k, k]), v
-        )
-        return {
-            "rayleigh_time": tr,
-            "recommended_dt": self.dt_fraction * tr,
-            "dt": self.dt,
-            "hertz_time": th,
-            "impact_speed": v,
-            "steps_per_hertz_time": th / self.dt,
-        }
+    def time_step_report(self, impact_speed: float | None = None) -> TimeStepReport:
+        """Rayleigh time, recommended and current step, Hertz time at the largest impact speed
+        ``impact_speed`` [m/s] (default ``max_impact_speed``) [s]; see :mod:`wheelloader.dem.diagnostics`."""
+        return diagnostics.time_step_report(self, impact_speed)
 
     @property
     def dt(self) -> float:
@@ -987,12 +968,12 @@ class Simulation:
         ke_threshold_per_particle: float = 1e-7,
         check_interval: float = 0.01,
         progress: bool = False,
-    ) -> dict[str, float]:
+    ) -> SettleStatus:
         """Run until the kinetic energy per particle falls below ``ke_threshold_per_particle`` [J]
         (checked every ``check_interval`` [s]) or ``max_time`` [s] has passed.
 
         Returns ``time`` (simulated time spent [s]), ``kinetic_energy_per_particle`` [J] and
-        ``settled`` (bool as 0/1).
+        ``settled``.
         """
         for name, v in (
             ("max_time", max_time),
@@ -1009,12 +990,8 @@ class Simulation:
             n_body = max(len(self.particles), 1)
             ke = self.kinetic_energy() / n_body
             if ke < ke_threshold_per_particle:
-                return {"time": self.time - t0, "kinetic_energy_per_particle": ke, "settled": 1}
-        return {
-            "time": self.time - t0,
-            "kinetic_energy_per_particle": ke,
-            "settled": int(ke < ke_threshold_per_particle),
-        }
+                break
+        return SettleStatus(self.time - t0, ke, bool(ke < ke_threshold_per_particle))
 
     # ------------------------------------------------------------------ diagnostics
     def kinetic_energy(self) -> float:
@@ -1040,87 +1017,16 @@ class Simulation:
 
     def elastic_energy(self) -> float:
         """Elastic Hertz normal energy 8/15 E* sqrt(R*) d^2.5 stored in the current contacts [J]."""
-        tab = self._get_tables()
-        pairs, overlap, r_star, e_star = self._pair_overlaps(tab)
-        energy = float(np.sum(8.0 / 15.0 * e_star * np.sqrt(r_star) * overlap**2.5))
-        for plane in self.planes:
-            h = (self._s["pos"] - plane.point) @ plane.normal
-            d = self._s["rad"] - h
-            sel = d > 0
-            kw = self._material_index(plane.material)
-            es = tab["e_star"][self._s["mat"][sel], kw]
-            energy += float(np.sum(8.0 / 15.0 * es * np.sqrt(self._s["rad"][sel]) * d[sel] ** 2.5))
-        return energy
+        return diagnostics.elastic_energy(self)
 
     def _periodic_coordinates(self, pos: np.ndarray, rmax: float) -> tuple[np.ndarray, np.ndarray | None]:
         """Positions wrapped for a periodic cKDTree and its box size (None without periodic axes)."""
-        per = np.array(self.domain.periodic)
-        if not np.any(per) or pos.shape[0] == 0:
-            return pos.copy(), None
-        # cKDTree periodic boxes need every axis; use a period far larger than the span on open ones
-        span = (pos.max(axis=0) - pos.min(axis=0)) + 10.0 * rmax + 1.0
-        lengths = np.where(per, self.domain.lengths, span * 4.0)
-        shift = np.where(per, self.domain.lo, pos.min(axis=0) - span)
-        return (pos - shift) % lengths, lengths
+        return diagnostics.periodic_coordinates(self, pos, rmax)
 
-    def _pair_overlaps(
-        self, tab: dict[str, np.ndarray]
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Overlapping sphere pairs of different bodies from the current positions."""
-        from scipy.spatial import cKDTree
-
-        s = self._s
-        n = s["uid"].shape[0]
-        if n < 2:
-            z = np.zeros(0)
-            return np.zeros((0, 2), dtype=np.int64), z, z, z
-        pos, boxsize = self._periodic_coordinates(s["pos"], float(s["rad"].max()))
-        tree = cKDTree(pos, boxsize=boxsize)
-        pairs = tree.query_pairs(2.0 * float(s["rad"].max()), output_type="ndarray")
-        if pairs.size == 0:
-            z = np.zeros(0)
-            return np.zeros((0, 2), dtype=np.int64), z, z, z
-        pairs = pairs[s["body"][pairs[:, 0]] != s["body"][pairs[:, 1]]]
-        d = pos[pairs[:, 0]] - pos[pairs[:, 1]]
-        if boxsize is not None:
-            d -= boxsize * np.round(d / boxsize)
-        dist = np.linalg.norm(d, axis=1)
-        ri, rj = s["rad"][pairs[:, 0]], s["rad"][pairs[:, 1]]
-        overlap = ri + rj - dist
-        sel = overlap > 0
-        pairs, overlap, ri, rj = pairs[sel], overlap[sel], ri[sel], rj[sel]
-        return (
-            pairs,
-            overlap,
-            ri * rj / (ri + rj),
-            tab["e_star"][s["mat"][pairs[:, 0]], s["mat"][pairs[:, 1]]],
-        )
-
-    def contact_statistics(self) -> dict[str, float]:
-        """Contacts with geometric overlap > 0 (as LIGGGHTS ``contact/atom`` counts them).
-
-        Returns ``particle_contacts`` (pairs of different particles; several sphere
-        contacts between the same two clumps count once), ``wall_contacts`` and
-        ``coordination`` = 2 particle_contacts / number of particles.
-        """
-        tab = self._get_tables()
-        pairs, _, _, _ = self._pair_overlaps(tab)
-        nb = self._b["uid"].shape[0]
-        if pairs.shape[0]:
-            bp = np.sort(self._s["body"][pairs], axis=1)
-            n_pc = int(np.unique(bp[:, 0] * (nb + 1) + bp[:, 1]).size)
-        else:
-            n_pc = 0
-        n_wc = 0
-        for plane in self.planes:
-            h = (self._s["pos"] - plane.point) @ plane.normal
-            n_wc += int(np.sum(self._s["rad"] - h > 0))
-        n_wc += self._mesh_contacts
-        return {
-            "particle_contacts": n_pc,
-            "wall_contacts": n_wc,
-            "coordination": 2.0 * n_pc / nb if nb else 0.0,
-        }
+    def contact_statistics(self) -> ContactStatistics:
+        """Contacts with geometric overlap > 0 (as LIGGGHTS ``contact/atom`` counts them):
+        ``particle_contacts``, ``wall_contacts`` and ``coordination`` [-]."""
+        return diagnostics.contact_statistics(self)
 
     @property
     def neighbour_rebuilds(self) -> int:
