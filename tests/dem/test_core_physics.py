@@ -1,4 +1,5 @@
-"""Validation of the sphere/plane engine against analytic solutions (issue 3, "Validation tests")."""
+"""Validation of the sphere/plane engine against analytic solutions (Hertz impact, Coulomb
+sliding, rolling resistance, energy and momentum)."""
 
 from __future__ import annotations
 
@@ -40,7 +41,7 @@ def _impact(glass, e, pair: bool, v0=1.0, sensor=False):
 @pytest.mark.parametrize("pair", [False, True], ids=["sphere-plane", "sphere-sphere"])
 def test_restitution(glass, e, pair):
     # EDEM/LIGGGHTS damping formula with the unclipped normal force: the rebound
-    # restitution is the input e (issue 3: within 2 %), and the independent ODE of the
+    # restitution is the input e (within 2 %), and the independent ODE of the
     # damped Hertz spring says the same
     sim = _impact(glass, e, pair)
     vz = sim.particles.velocities[0, 2]

@@ -1,4 +1,4 @@
-"""Our contact kernels step by step against LIGGGHTS 3.8 on three-sphere impacts (issue 3).
+"""Our contact kernels step by step against LIGGGHTS 3.8 on three-sphere impacts.
 
 Truth: ``tests/data/liggghts/micro_impacts.npz``, LIGGGHTS-PUBLIC 3.8.0 runs of
 ``benchmarks/liggghts_micro/in.micro`` (made by ``benchmarks/make_liggghts_micro_reference.py``):

@@ -1,4 +1,4 @@
-"""Our engine against LIGGGHTS 3.8 on the settle case (issue 3, "Validation tests").
+"""Our engine against LIGGGHTS 3.8 on the settle case (20,000 spheres poured onto a floor, 1 s).
 
 The reference (``tests/data/liggghts/settle_reference.json``, made by
 ``benchmarks/make_liggghts_reference.py``) is the bed after 100,000 steps (1 s) of LIGGGHTS'
@@ -22,7 +22,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from bed_metrics import bed_metrics, contacts_per_particle  # noqa: E402
 
 DATA = ROOT / "tests" / "data" / "liggghts"
-# "settle": issue 3's case (20,000 spheres, 1 s). "settle_20layers": the first 7,220 spheres
+# "settle": the full case (20,000 spheres, 1 s). "settle_20layers": the first 7,220 spheres
 # (20 lattice layers) of the same lattice, 0.8 s -- a cheaper variant proposed for CI.
 CASES = ["settle", "settle_20layers"]
 # The 20-layer variant (7,220 spheres, 80,000 steps, ~1.5 min on one core) runs in the suite;

@@ -91,7 +91,8 @@ def _meta(sim: Simulation) -> dict[str, Any]:
 
 
 def save(sim: Simulation, path: str | Path) -> Path:
-    """Write the complete state of ``sim`` to the HDF5 file ``path``; returns the path."""
+    """Write the complete state of ``sim`` to the HDF5 file ``path``; returns the path. A run
+    continued from it is bit-for-bit identical to the unbroken run with the same thread count."""
     import h5py
 
     path = Path(path)
@@ -182,7 +183,13 @@ def load(
     motions: dict[str, Any] | None = None,
     threads: int | None = None,
 ) -> Simulation:
-    """Restore a ``cls`` simulation saved by :func:`save` (see ``Simulation.load``)."""
+    """Restore a simulation saved by :func:`save` (``Simulation.load(path)``).
+
+    Prescribed motions given as tables are restored; callables cannot be saved: pass them
+    again as ``motions={"mesh name": PrescribedMotion.from_callable(f)}`` (the loader names
+    any that are missing). ``threads`` other than the saved count continue the run, but no
+    longer bit-identically.
+    """
     import h5py
 
     path = Path(path)

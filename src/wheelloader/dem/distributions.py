@@ -147,7 +147,25 @@ def _check_bounds(owner: str, low: float | None, high: float | None) -> tuple[fl
     return lo, hi
 
 
-class Normal(SizeDistribution):
+class _Truncated(SizeDistribution):
+    """A distribution cut to ``[low, high]`` (``low = 0``, ``high = inf``: not cut)."""
+
+    low: float
+    high: float
+
+    @property
+    def support(self) -> tuple[float, float]:
+        return (self.low, self.high)
+
+    def _bounds_dict(self) -> dict[str, float | None]:
+        """``low``/``high`` for :meth:`to_dict`, ``None`` where not cut."""
+        return {
+            "low": self.low if self.low > 0 else None,
+            "high": self.high if math.isfinite(self.high) else None,
+        }
+
+
+class Normal(_Truncated):
     """Normal distribution of parent ``mean`` and ``std``, truncated to [low, high].
 
     Sizes are positive, so the distribution is always truncated at 0 at least
@@ -178,17 +196,11 @@ class Normal(SizeDistribution):
     def moment(self, k: int) -> float:
         return float(self._dist.moment(k))
 
-    @property
-    def support(self) -> tuple[float, float]:
-        return (self.low, self.high)
-
     def to_dict(self) -> dict[str, Any]:
-        return {"kind": "normal", "mean": self.mu, "std": self.sigma,
-                "low": self.low if self.low > 0 else None,
-                "high": self.high if math.isfinite(self.high) else None}
+        return {"kind": "normal", "mean": self.mu, "std": self.sigma, **self._bounds_dict()}
 
 
-class LogNormal(SizeDistribution):
+class LogNormal(_Truncated):
     """Log-normal sizes: ln X ~ N(ln median, sigma^2), optionally truncated to [low, high].
 
     ``median`` is the median size of the untruncated distribution (same unit as the size),
@@ -223,14 +235,8 @@ class LogNormal(SizeDistribution):
         window = special.ndtr(self._b - k * s) - special.ndtr(self._a - k * s)
         return float(math.exp(k * self._mu + 0.5 * (k * s) ** 2) * window / self._mass)
 
-    @property
-    def support(self) -> tuple[float, float]:
-        return (self.low, self.high)
-
     def to_dict(self) -> dict[str, Any]:
-        return {"kind": "lognormal", "median": self.median, "sigma": self.sigma,
-                "low": self.low if self.low > 0 else None,
-                "high": self.high if math.isfinite(self.high) else None}
+        return {"kind": "lognormal", "median": self.median, "sigma": self.sigma, **self._bounds_dict()}
 
 
 class SieveTable(SizeDistribution):

@@ -31,6 +31,9 @@ from numba import njit, prange
 from wheelloader.dem.distributions import SizeDistribution, as_rng
 from wheelloader.errors import InputError
 
+from ._inputs import points as _points
+from ._inputs import vec3 as _vec3
+
 __all__ = [
     "Region",
     "BoxRegion",
@@ -42,25 +45,6 @@ __all__ = [
 ]
 
 _KIND_BOX, _KIND_CYLINDER, _KIND_MESH = 0, 1, 2
-
-
-def _vector3(name: str, value: Any) -> np.ndarray:
-    try:
-        v = np.asarray(value, dtype=np.float64).reshape(3)
-    except (TypeError, ValueError):
-        raise InputError(field=name, value=value, allowed="must be 3 numbers (x, y, z) [m]") from None
-    if not np.all(np.isfinite(v)):
-        raise InputError(field=name, value=value, allowed="must be finite")
-    return v
-
-
-def _points(points: Any) -> np.ndarray:
-    p = np.ascontiguousarray(np.asarray(points, dtype=np.float64))
-    if p.ndim == 1 and p.size == 3:
-        p = p.reshape(1, 3)
-    if p.ndim != 2 or p.shape[1] != 3:
-        raise InputError(field="points", value=p.shape, allowed="must have shape (n, 3) [m]")
-    return p
 
 
 def _margins(margin: Any, n: int) -> np.ndarray:
@@ -99,7 +83,7 @@ class Region(ABC):
 
     def contains(self, points: Any) -> np.ndarray:
         """True where a point (row of ``points`` (n, 3) [m]) lies inside the region."""
-        p = _points(points)
+        p = _points("points", points)
         return self.inset_contains(p, 0.0)
 
     def _packing_params(self) -> tuple[np.ndarray, np.ndarray]:
@@ -113,8 +97,8 @@ class BoxRegion(Region):
     _kind = _KIND_BOX
 
     def __init__(self, lo: Any, hi: Any) -> None:
-        self.lo = _vector3("BoxRegion.lo", lo)
-        self.hi = _vector3("BoxRegion.hi", hi)
+        self.lo = _vec3("BoxRegion.lo", lo)
+        self.hi = _vec3("BoxRegion.hi", hi)
         if np.any(self.hi <= self.lo):
             raise InputError(field="BoxRegion.hi", value=self.hi.tolist(),
                              allowed=f"must exceed lo = {self.lo.tolist()} on every axis")
@@ -128,7 +112,7 @@ class BoxRegion(Region):
         return float(np.prod(self.hi - self.lo))
 
     def inset_contains(self, points: Any, margin: Any) -> np.ndarray:
-        p = _points(points)
+        p = _points("points", points)
         m = _margins(margin, p.shape[0])[:, None]
         return np.all((p - self.lo >= m) & (self.hi - p >= m), axis=1)
 
@@ -146,7 +130,7 @@ class CylinderRegion(Region):
     _kind = _KIND_CYLINDER
 
     def __init__(self, base_center: Any, radius: float, height: float) -> None:
-        self.base_center = _vector3("CylinderRegion.base_center", base_center)
+        self.base_center = _vec3("CylinderRegion.base_center", base_center)
         for name, v in (("radius", radius), ("height", height)):
             if not (isinstance(v, (int, float, np.floating, np.integer)) and math.isfinite(v) and v > 0):
                 raise InputError(field=f"CylinderRegion.{name}", value=v, allowed="must be finite and > 0 m")
@@ -163,7 +147,7 @@ class CylinderRegion(Region):
         return math.pi * self.radius**2 * self.height
 
     def inset_contains(self, points: Any, margin: Any) -> np.ndarray:
-        p = _points(points)
+        p = _points("points", points)
         m = _margins(margin, p.shape[0])
         d = p - self.base_center
         rho = np.hypot(d[:, 0], d[:, 1])
@@ -223,7 +207,7 @@ class MeshRegion(Region):
         return self._volume
 
     def inset_contains(self, points: Any, margin: Any) -> np.ndarray:
-        p = _points(points)
+        p = _points("points", points)
         m = _margins(margin, p.shape[0])
         out = np.zeros(p.shape[0], dtype=np.bool_)
         lo, hi = self.bounds
@@ -530,9 +514,7 @@ def random_loose_packing(
         ex_pos = np.zeros((0, 3))
         ex_rad = np.zeros(0)
     else:
-        ex_pos = _points(existing_positions)
-        if not np.all(np.isfinite(ex_pos)):
-            raise InputError(field="existing_positions", value="non-finite", allowed="must be finite [m]")
+        ex_pos = _points("existing_positions", existing_positions)  # finite, (n, 3)
         if existing_radii is None:
             raise InputError(field="existing_radii", value=None,
                              allowed="must be given with existing_positions")

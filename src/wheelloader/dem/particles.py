@@ -247,7 +247,8 @@ def add_spheres(
     velocities: Any = None,
     angular_velocities: Any = None,
 ) -> np.ndarray:
-    """Add plain spheres: ``positions`` (n,3) [m], ``radii`` (n,) or scalar [m].
+    """Add plain spheres: ``positions`` (n,3) [m], ``radii`` (n,) or scalar [m], optional
+    ``velocities`` (n,3) [m/s] and ``angular_velocities`` (n,3) [rad/s].
 
     Returns the new particle ids (n,) int64.
     """
@@ -308,7 +309,8 @@ def add_clumps(
     """Add multi-sphere clumps of ``template`` with centres of mass at ``positions`` (n,3) [m].
 
     ``orientations`` (n,4) w-x-y-z quaternions of the template frame (default identity),
-    ``scale`` scalar or (n,) size factor, ``angular_velocities`` world frame [rad/s].
+    ``scale`` scalar or (n,) size factor, ``velocities`` (n,3) [m/s], ``angular_velocities``
+    world frame [rad/s].
     Returns the new particle ids.
     """
     if not isinstance(template, ClumpTemplate):
@@ -393,9 +395,10 @@ def fill(
     Give ``count`` (number of particles) or ``volume`` (target solid volume [m^3]).
     Spheres: ``radius`` [m] as a number or a size distribution (``dem.Uniform`` ...).
     Clumps: ``template`` with ``size_distribution`` of scale factors (default 1) and
-    uniformly random orientations. Reproducible by ``seed`` (default: the simulation's
-    generator). Particles do not overlap existing ones. If the region is full, fewer are
-    placed and a warning says how many. Returns the new particle ids.
+    uniformly random orientations; ``velocity`` (3,) [m/s] of every new particle.
+    Reproducible by ``seed`` (default: the simulation's generator). Particles do not overlap
+    existing ones. If the region is full, fewer are placed and a warning says how many.
+    Returns the new particle ids.
     """
     import warnings
 

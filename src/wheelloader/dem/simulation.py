@@ -19,9 +19,11 @@ from typing import Any
 import numba
 import numpy as np
 
+from ..constants import GRAVITY
 from ..errors import InputError, SimulationError
 from . import _kernels as K
 from . import checkpoint, diagnostics, particles
+from . import walls as _walls
 from ._inputs import vec3 as _vec3
 from .checkpoint import CHECKPOINT_FORMAT  # noqa: F401 - old import path
 from .clump import ClumpTemplate, quat_to_matrix
@@ -32,10 +34,10 @@ from .contact import (
     interaction_table,
     rayleigh_time,
 )
-from .diagnostics import ContactStatistics, SettleStatus, TimeStepReport
+from .diagnostics import SettleStatus
 from .particles import ParticleView, SphereView
 from .reporters import ProgressReporter, Reporter, write_snapshot
-from .walls import ForceHistory, MeshWall, Plane, Wall
+from .walls import ForceHistory, Plane, Wall
 
 __all__ = ["Box", "Plane", "ForceHistory", "Simulation"]
 
@@ -95,6 +97,7 @@ class Simulation:
     domain : Box
         The simulation box (periodic axes allowed).
     gravity : (3,) [m/s^2]
+        Default: :data:`wheelloader.constants.GRAVITY` downwards along -z.
     dt : float, optional
         Time step [s]; ``None`` picks ``dt_fraction`` x the Rayleigh time of the
         smallest sphere when the run starts. A step above the Rayleigh time (the
@@ -123,7 +126,7 @@ class Simulation:
     def __init__(
         self,
         domain: Box | None = None,
-        gravity: Any = (0.0, 0.0, -9.81),
+        gravity: Any = (0.0, 0.0, -GRAVITY),
         dt: float | None = None,
         seed: int = 0,
         *,
@@ -311,10 +314,7 @@ class Simulation:
                 best = min(best, rayleigh_time(r, m.density, m.shear_modulus, m.poisson_ratio))
         return best
 
-    def time_step_report(self, impact_speed: float | None = None) -> TimeStepReport:
-        """Rayleigh time, recommended and current step, Hertz time at the largest impact speed
-        ``impact_speed`` [m/s] (default ``max_impact_speed``) [s]; see :mod:`wheelloader.dem.diagnostics`."""
-        return diagnostics.time_step_report(self, impact_speed)
+    time_step_report = diagnostics.time_step_report
 
     @property
     def dt(self) -> float:
@@ -346,12 +346,14 @@ class Simulation:
         self._dt = v
 
     # ------------------------------------------------------------------ adding particles
-    # (the work is in wheelloader.dem.particles; these are the methods scripts call)
-    def _check_overlaps(self, pos: np.ndarray, rad: np.ndarray, body: np.ndarray, name: str) -> None:
-        particles.check_overlaps(self, pos, rad, body, name)
-
-    def _append(self, sph: dict[str, np.ndarray], bod: dict[str, np.ndarray]) -> np.ndarray:
-        return particles.append(self, sph, bod)
+    # the functions of wheelloader.dem.particles, bound as methods (their first argument is the
+    # simulation): add_spheres, add_clumps, fill and the helpers they share
+    add_spheres = particles.add_spheres
+    add_clumps = particles.add_clumps
+    fill = particles.fill
+    _check_overlaps = particles.check_overlaps
+    _append = particles.append
+    _become_rigid = particles.become_rigid
 
     def _grow_uid_map(self) -> None:
         need = self._next_sphere + 1
@@ -360,108 +362,11 @@ class Simulation:
             grown[: self._row_of_uid.shape[0]] = self._row_of_uid
             self._row_of_uid = grown
 
-    def add_spheres(
-        self,
-        positions: Any,
-        radii: Any,
-        material: Material,
-        velocities: Any = None,
-        angular_velocities: Any = None,
-    ) -> np.ndarray:
-        """Add plain spheres: ``positions`` (n,3) [m], ``radii`` (n,) or scalar [m], optional
-        ``velocities`` (n,3) [m/s] and ``angular_velocities`` (n,3) [rad/s].
-
-        Returns the new particle ids (n,) int64.
-        """
-        return particles.add_spheres(self, positions, radii, material, velocities, angular_velocities)
-
-    def add_clumps(
-        self,
-        template: ClumpTemplate,
-        positions: Any,
-        material: Material,
-        orientations: Any = None,
-        scale: Any = 1.0,
-        velocities: Any = None,
-        angular_velocities: Any = None,
-    ) -> np.ndarray:
-        """Add multi-sphere clumps of ``template`` with centres of mass at ``positions`` (n,3) [m].
-
-        ``orientations`` (n,4) w-x-y-z quaternions of the template frame (default identity),
-        ``scale`` scalar or (n,) size factor, ``velocities`` [m/s], ``angular_velocities``
-        world frame [rad/s]. Returns the new particle ids.
-        """
-        return particles.add_clumps(
-            self, template, positions, material, orientations, scale, velocities, angular_velocities
-        )
-
-    def fill(
-        self,
-        region: Any,
-        count: int | None = None,
-        volume: float | None = None,
-        radius: Any = None,
-        template: ClumpTemplate | None = None,
-        material: Material | None = None,
-        size_distribution: Any = None,
-        seed: int | None = None,
-        velocity: Any = (0.0, 0.0, 0.0),
-        max_attempts_per_particle: int = 1000,
-    ) -> np.ndarray:
-        """Fill ``region`` with a random loose packing of spheres or clumps, without overlaps.
-
-        Give ``count`` (number of particles) or ``volume`` (target solid volume [m^3]).
-        Spheres: ``radius`` [m] as a number or a size distribution (``dem.Uniform`` ...).
-        Clumps: ``template`` with ``size_distribution`` of scale factors (default 1) and
-        uniformly random orientations. ``velocity`` (3,) [m/s] of every new particle.
-        Reproducible by ``seed`` (default: the simulation's generator). Particles do not
-        overlap existing ones. If the region is full, fewer are placed and a warning says how
-        many. Returns the new particle ids.
-        """
-        return particles.fill(
-            self,
-            region,
-            count=count,
-            volume=volume,
-            radius=radius,
-            template=template,
-            material=material,
-            size_distribution=size_distribution,
-            seed=seed,
-            velocity=velocity,
-            max_attempts_per_particle=max_attempts_per_particle,
-        )
-
-    def _become_rigid(self) -> None:
-        particles.become_rigid(self)
-
     # ------------------------------------------------------------------ walls
-    def add_plane(
-        self,
-        point: Any = (0.0, 0.0, 0.0),
-        normal: Any = (0.0, 0.0, 1.0),
-        material: Material | None = None,
-        name: str | None = None,
-        reference_point: Any = None,
-    ) -> Plane:
-        """Add an infinite plane wall; ``normal`` points to the side the particles are on."""
-        if material is None:
-            raise InputError(field="material", value=None, allowed="a plane needs a dem.Material")
-        self._material_index(material)
-        name = name or f"plane{len(self.planes)}"
-        if any(w.name == name for w in self.planes + self.meshes):
-            raise InputError(field="name", value=name, allowed="wall names must be unique")
-        plane = Plane(point, normal, material, name, reference_point)
-        self.planes.append(plane)
-        n = self._s["uid"].shape[0]
-        for name in ("_p_ht", "_p_hr"):
-            grown = np.zeros((len(self.planes), n, 3))
-            old = getattr(self, name)
-            if old.shape == (len(self.planes) - 1, n, 3):
-                grown[:-1] = old
-            setattr(self, name, grown)
-        self._resize_walls()
-        return plane
+    # the functions of wheelloader.dem.walls, bound as methods
+    add_plane = _walls.add_plane
+    add_mesh = _walls.add_mesh
+    _attach_mesh = _walls.attach_mesh
 
     def _resize_walls(self) -> None:
         w = len(self.planes) + len(self.meshes)
@@ -481,40 +386,6 @@ class Simulation:
             "ht": np.zeros((n, KS, 3)),
             "hr": np.zeros((n, KS, 3)),
         }
-
-    def add_mesh(
-        self,
-        vertices: Any,
-        faces: Any,
-        material: Material | None = None,
-        name: str | None = None,
-        motion: Any = None,
-        reference_point: Any = (0.0, 0.0, 0.0),
-    ) -> MeshWall:
-        """Add a triangle-mesh wall (vertices (n,3) [m] in its body frame, faces (m,3)).
-
-        ``motion``: None (fixed, body frame = world frame), a :class:`PrescribedMotion` or a
-        callable ``t -> (position, quaternion)``; ``reference_point`` (body frame [m]) is the
-        point about which the sensor torque is taken. Returns the :class:`MeshWall`.
-        """
-        if material is None:
-            raise InputError(field="material", value=None, allowed="a mesh needs a dem.Material")
-        self._material_index(material)
-        name = name or f"mesh{len(self.meshes)}"
-        if any(w.name == name for w in self.walls):
-            raise InputError(field="name", value=name, allowed="wall names must be unique")
-        wall = MeshWall(vertices, faces, material, name=name, motion=motion, reference_point=reference_point)
-        return self._attach_mesh(wall)
-
-    def _attach_mesh(self, wall: MeshWall) -> MeshWall:
-        self.meshes.append(wall)
-        if self._mc["mesh"].shape[0] != self._s["uid"].shape[0]:
-            self._mc = self._empty_mesh_slots(self._s["uid"].shape[0])
-        self._mesh_geom = None
-        self._flags[K.F_MESH_REBUILD] = 1
-        self._flags[K.F_MESH_POSED] = 0
-        self._resize_walls()
-        return wall
 
     def _mesh_kernel_args(self, nsteps: int, dt: float, T: int) -> tuple[Any, ...]:
         """Mesh geometry, per-step poses/velocities of this chunk, contact slots and scratch arrays."""
@@ -1015,18 +886,9 @@ class Simulation:
         c = self._centres()
         return float(-np.sum(self._b["mass"] * (c @ self.gravity)))
 
-    def elastic_energy(self) -> float:
-        """Elastic Hertz normal energy 8/15 E* sqrt(R*) d^2.5 stored in the current contacts [J]."""
-        return diagnostics.elastic_energy(self)
-
-    def _periodic_coordinates(self, pos: np.ndarray, rmax: float) -> tuple[np.ndarray, np.ndarray | None]:
-        """Positions wrapped for a periodic cKDTree and its box size (None without periodic axes)."""
-        return diagnostics.periodic_coordinates(self, pos, rmax)
-
-    def contact_statistics(self) -> ContactStatistics:
-        """Contacts with geometric overlap > 0 (as LIGGGHTS ``contact/atom`` counts them):
-        ``particle_contacts``, ``wall_contacts`` and ``coordination`` [-]."""
-        return diagnostics.contact_statistics(self)
+    elastic_energy = diagnostics.elastic_energy
+    _periodic_coordinates = diagnostics.periodic_coordinates
+    contact_statistics = diagnostics.contact_statistics
 
     @property
     def neighbour_rebuilds(self) -> int:
@@ -1052,22 +914,8 @@ class Simulation:
         return write_snapshot(self, directory, prefix)
 
     # ------------------------------------------------------------------ checkpoint / restart
-    def save(self, path: str | Path) -> Path:
-        """Write the complete state to one HDF5 file; a run continued from it is bit-for-bit identical
-        to the unbroken run with the same thread count (see :mod:`wheelloader.dem.checkpoint`)."""
-        return checkpoint.save(self, path)
-
-    @classmethod
-    def load(
-        cls, path: str | Path, motions: dict[str, Any] | None = None, threads: int | None = None
-    ) -> Simulation:
-        """Restore a simulation saved by :meth:`save`.
-
-        Prescribed motions given as tables are restored; callables cannot be saved: pass them
-        again as ``motions={"mesh name": PrescribedMotion.from_callable(f)}`` (the loader names
-        any that are missing).
-        """
-        return checkpoint.load(cls, path, motions, threads)
+    save = checkpoint.save
+    load = classmethod(checkpoint.load)
 
     def __repr__(self) -> str:
         return (

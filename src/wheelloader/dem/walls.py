@@ -16,16 +16,21 @@ from __future__ import annotations
 
 import os
 import warnings
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import InputError
+from . import _kernels as K
 from ._inputs import vec3
+from .contact import Material
 from .mesh import transform_points, transform_triangles
 from .motion import IDENTITY_QUATERNION, PrescribedMotion, quaternion_to_matrix
 
-__all__ = ["Wall", "WallHistory", "Plane", "MeshWall", "ForceHistory", "MeshHistory"]
+if TYPE_CHECKING:
+    from .simulation import Simulation
+
+__all__ = ["Wall", "WallHistory", "Plane", "MeshWall", "ForceHistory", "MeshHistory", "add_plane", "add_mesh"]
 
 
 class WallHistory:
@@ -450,3 +455,72 @@ class MeshWall(Wall):
     def __repr__(self) -> str:
         kind = "fixed" if self._motion is None else ("tabulated" if self._motion.is_tabulated else "callable")
         return f"MeshWall({self.name!r}, {self.n_triangles} triangles, {kind} motion)"
+
+
+# ============================================================================ adding walls
+# bound as Simulation.add_plane / add_mesh: the first argument is the simulation
+def add_plane(
+    sim: Simulation,
+    point: Any = (0.0, 0.0, 0.0),
+    normal: Any = (0.0, 0.0, 1.0),
+    material: Material | None = None,
+    name: str | None = None,
+    reference_point: Any = None,
+) -> Plane:
+    """Add an infinite plane wall through ``point`` [m]; ``normal`` points to the side the
+    particles are on; the sensor torque is taken about ``reference_point`` [m] (default
+    ``point``). Returns the :class:`Plane`."""
+    if material is None:
+        raise InputError(field="material", value=None, allowed="a plane needs a dem.Material")
+    sim._material_index(material)
+    name = name or f"plane{len(sim.planes)}"
+    if any(w.name == name for w in sim.planes + sim.meshes):
+        raise InputError(field="name", value=name, allowed="wall names must be unique")
+    plane = Plane(point, normal, material, name, reference_point)
+    sim.planes.append(plane)
+    n = sim._s["uid"].shape[0]
+    for name in ("_p_ht", "_p_hr"):
+        grown = np.zeros((len(sim.planes), n, 3))
+        old = getattr(sim, name)
+        if old.shape == (len(sim.planes) - 1, n, 3):
+            grown[:-1] = old
+        setattr(sim, name, grown)
+    sim._resize_walls()
+    return plane
+
+
+def add_mesh(
+    sim: Simulation,
+    vertices: Any,
+    faces: Any,
+    material: Material | None = None,
+    name: str | None = None,
+    motion: Any = None,
+    reference_point: Any = (0.0, 0.0, 0.0),
+) -> MeshWall:
+    """Add a triangle-mesh wall (vertices (n,3) [m] in its body frame, faces (m,3)).
+
+    ``motion``: None (fixed, body frame = world frame), a :class:`PrescribedMotion` or a
+    callable ``t -> (position, quaternion)``; ``reference_point`` (body frame [m]) is the
+    point about which the sensor torque is taken. Returns the :class:`MeshWall`.
+    """
+    if material is None:
+        raise InputError(field="material", value=None, allowed="a mesh needs a dem.Material")
+    sim._material_index(material)
+    name = name or f"mesh{len(sim.meshes)}"
+    if any(w.name == name for w in sim.walls):
+        raise InputError(field="name", value=name, allowed="wall names must be unique")
+    wall = MeshWall(vertices, faces, material, name=name, motion=motion, reference_point=reference_point)
+    return attach_mesh(sim, wall)
+
+
+def attach_mesh(sim: Simulation, wall: MeshWall) -> MeshWall:
+    """Append ``wall`` to ``sim.meshes`` and reset the mesh contact state for the next step."""
+    sim.meshes.append(wall)
+    if sim._mc["mesh"].shape[0] != sim._s["uid"].shape[0]:
+        sim._mc = sim._empty_mesh_slots(sim._s["uid"].shape[0])
+    sim._mesh_geom = None
+    sim._flags[K.F_MESH_REBUILD] = 1
+    sim._flags[K.F_MESH_POSED] = 0
+    sim._resize_walls()
+    return wall
