@@ -246,3 +246,17 @@ def test_results_are_dataclasses_with_to_dict_and_the_former_item_access(glass):
     assert stats["wall_contacts"] == 1
     with pytest.raises(KeyError):
         stats["no such field"]
+
+
+def test_material_time_step_without_a_simulation(glass):
+    from wheelloader.dem.diagnostics import material_time_step
+
+    rep = material_time_step(glass, R, impact_speed=2.0, fraction=0.2)
+    tr = rayleigh_time(R, glass.density, glass.shear_modulus, glass.poisson_ratio)
+    m = glass.density * 4 / 3 * math.pi * R**3
+    e_star = effective_youngs_modulus(glass.youngs_modulus, glass.poisson_ratio)
+    assert rep.rayleigh_time_s == pytest.approx(tr, rel=1e-12)
+    assert rep.recommended_dt_s == pytest.approx(0.2 * tr, rel=1e-12)
+    assert rep.hertz_time_s == pytest.approx(2.87 * ((m / 2) ** 2 / (R / 2 * e_star**2 * 2.0)) ** 0.2)
+    with pytest.raises(InputError):
+        material_time_step(glass, -1.0)

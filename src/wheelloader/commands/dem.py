@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import typer
@@ -36,42 +35,23 @@ def info(
     json_out: bool = typer.Option(False, "--json", help="Machine-readable output."),
 ) -> None:
     """Time-step report: Rayleigh time, recommended step, Hertz contact time at the impact speed."""
-    from ..dem.contact import effective_youngs_modulus, hertz_contact_time, rayleigh_time
-    from ..errors import InputError
+    from ..dem.diagnostics import material_time_step
 
     if shear_modulus is None and youngs_modulus is None:
         shear_modulus = 1e7
     mat = _material(density, poisson, shear_modulus, youngs_modulus)
-    if not (radius > 0 and math.isfinite(radius)):
-        raise InputError(field="--radius", value=radius, allowed="must be > 0 m")
-    if not (0.0 < fraction <= 1.0):
-        raise InputError(field="--fraction", value=fraction, allowed="must be in (0, 1]")
-    tr = rayleigh_time(radius, mat.density, mat.shear_modulus, mat.poisson_ratio)
-    mass = mat.density * 4.0 / 3.0 * math.pi * radius**3
-    th = hertz_contact_time(
-        mass / 2, radius / 2, effective_youngs_modulus(mat.youngs_modulus, mat.poisson_ratio), impact_speed
-    )
-    dt = fraction * tr
-    data = {
-        "radius_m": radius,
-        "rayleigh_time_s": tr,
-        "recommended_dt_s": dt,
-        "fraction": fraction,
-        "impact_speed_m_per_s": impact_speed,
-        "hertz_time_s": th,
-        "steps_per_hertz_time": th / dt,
-    }
+    report = material_time_step(mat, radius, impact_speed, fraction)
     if json_out:
-        print_json(data)
+        print_json(report.to_dict())
         return
     print_table(
         "DEM time step",
         ["quantity", "value"],
         [
-            ["Rayleigh time [s]", tr],
-            [f"recommended step ({fraction:.0%} T_R) [s]", dt],
-            [f"Hertz contact time at {impact_speed:g} m/s [s]", th],
-            ["steps per contact", th / dt],
+            ["Rayleigh time [s]", report.rayleigh_time_s],
+            [f"recommended step ({fraction:.0%} T_R) [s]", report.recommended_dt_s],
+            [f"Hertz contact time at {impact_speed:g} m/s [s]", report.hertz_time_s],
+            ["steps per contact", report.steps_per_hertz_time],
         ],
     )
 

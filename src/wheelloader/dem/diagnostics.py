@@ -21,8 +21,16 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..errors import InputError
 from ..results import Result
-from .contact import effective_mass, effective_radius, hertz_contact_time
+from .contact import (
+    Material,
+    effective_mass,
+    effective_radius,
+    effective_youngs_modulus,
+    hertz_contact_time,
+    rayleigh_time,
+)
 
 if TYPE_CHECKING:
     from .simulation import Simulation
@@ -31,6 +39,8 @@ __all__ = [
     "TimeStepReport",
     "ContactStatistics",
     "SettleStatus",
+    "MaterialTimeStep",
+    "material_time_step",
     "time_step_report",
     "contact_statistics",
     "elastic_energy",
@@ -191,4 +201,44 @@ def time_step_report(sim: Simulation, impact_speed: float | None = None) -> Time
         hertz_time=th,
         impact_speed=v,
         steps_per_hertz_time=th / sim.dt,
+    )
+
+
+@dataclass(frozen=True)
+class MaterialTimeStep(Result):
+    """Time step for spheres of one material (``wheelloader dem info``): the Rayleigh time of
+    the smallest radius ``radius_m`` [m], the step ``fraction`` x Rayleigh time, and the Hertz
+    duration of an impact of two such spheres at ``impact_speed_m_per_s`` [m/s]; times [s]."""
+
+    radius_m: float
+    rayleigh_time_s: float
+    recommended_dt_s: float
+    fraction: float
+    impact_speed_m_per_s: float
+    hertz_time_s: float
+    steps_per_hertz_time: float
+
+
+def material_time_step(
+    material: Material, radius: float, impact_speed: float = 2.0, fraction: float = 0.2
+) -> MaterialTimeStep:
+    """Time-step figures of spheres of ``material`` with smallest ``radius`` [m], without a
+    simulation (see :class:`MaterialTimeStep`)."""
+    if not (radius > 0 and math.isfinite(radius)):
+        raise InputError(field="radius", value=radius, allowed="must be > 0 m")
+    if not (0.0 < fraction <= 1.0):
+        raise InputError(field="fraction", value=fraction, allowed="must be in (0, 1]")
+    tr = rayleigh_time(radius, material.density, material.shear_modulus, material.poisson_ratio)
+    mass = material.density * 4.0 / 3.0 * math.pi * radius**3
+    e_star = effective_youngs_modulus(material.youngs_modulus, material.poisson_ratio)
+    th = hertz_contact_time(mass / 2, radius / 2, e_star, impact_speed)
+    dt = fraction * tr
+    return MaterialTimeStep(
+        radius_m=radius,
+        rayleigh_time_s=tr,
+        recommended_dt_s=dt,
+        fraction=fraction,
+        impact_speed_m_per_s=impact_speed,
+        hertz_time_s=th,
+        steps_per_hertz_time=th / dt,
     )
