@@ -366,7 +366,6 @@ class Simulation:
     # the functions of wheelloader.dem.walls, bound as methods
     add_plane = _walls.add_plane
     add_mesh = _walls.add_mesh
-    _attach_mesh = _walls.attach_mesh
 
     def _resize_walls(self) -> None:
         w = len(self.planes) + len(self.meshes)
@@ -386,6 +385,16 @@ class Simulation:
             "ht": np.zeros((n, KS, 3)),
             "hr": np.zeros((n, KS, 3)),
         }
+
+    def _attach_mesh(self, wall: Any) -> Any:
+        self.meshes.append(wall)
+        if self._mc["mesh"].shape[0] != self._s["uid"].shape[0]:
+            self._mc = self._empty_mesh_slots(self._s["uid"].shape[0])
+        self._mesh_geom = None
+        self._flags[K.F_MESH_REBUILD] = 1
+        self._flags[K.F_MESH_POSED] = 0
+        self._resize_walls()
+        return wall
 
     def _mesh_kernel_args(self, nsteps: int, dt: float, T: int) -> tuple[Any, ...]:
         """Mesh geometry, per-step poses/velocities of this chunk, contact slots and scratch arrays."""

@@ -21,7 +21,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..errors import InputError
-from . import _kernels as K
 from ._inputs import vec3
 from .contact import Material
 from .mesh import transform_points, transform_triangles
@@ -511,16 +510,4 @@ def add_mesh(
     if any(w.name == name for w in sim.walls):
         raise InputError(field="name", value=name, allowed="wall names must be unique")
     wall = MeshWall(vertices, faces, material, name=name, motion=motion, reference_point=reference_point)
-    return attach_mesh(sim, wall)
-
-
-def attach_mesh(sim: Simulation, wall: MeshWall) -> MeshWall:
-    """Append ``wall`` to ``sim.meshes`` and reset the mesh contact state for the next step."""
-    sim.meshes.append(wall)
-    if sim._mc["mesh"].shape[0] != sim._s["uid"].shape[0]:
-        sim._mc = sim._empty_mesh_slots(sim._s["uid"].shape[0])
-    sim._mesh_geom = None
-    sim._flags[K.F_MESH_REBUILD] = 1
-    sim._flags[K.F_MESH_POSED] = 0
-    sim._resize_walls()
-    return wall
+    return sim._attach_mesh(wall)
