@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import typer
@@ -36,42 +35,23 @@ def info(
     json_out: bool = typer.Option(False, "--json", help="Machine-readable output."),
 ) -> None:
     """Time-step report: Rayleigh time, recommended step, Hertz contact time at the impact speed."""
-    from ..dem.contact import effective_youngs_modulus, hertz_contact_time, rayleigh_time
-    from ..errors import InputError
+    from ..dem.diagnostics import material_time_step
 
     if shear_modulus is None and youngs_modulus is None:
         shear_modulus = 1e7
     mat = _material(density, poisson, shear_modulus, youngs_modulus)
-    if not (radius > 0 and math.isfinite(radius)):
-        raise InputError(field="--radius", value=radius, allowed="must be > 0 m")
-    if not (0.0 < fraction <= 1.0):
-        raise InputError(field="--fraction", value=fraction, allowed="must be in (0, 1]")
-    tr = rayleigh_time(radius, mat.density, mat.shear_modulus, mat.poisson_ratio)
-    mass = mat.density * 4.0 / 3.0 * math.pi * radius**3
-    th = hertz_contact_time(
-        mass / 2, radius / 2, effective_youngs_modulus(mat.youngs_modulus, mat.poisson_ratio), impact_speed
-    )
-    dt = fraction * tr
-    data = {
-        "radius_m": radius,
-        "rayleigh_time_s": tr,
-        "recommended_dt_s": dt,
-        "fraction": fraction,
-        "impact_speed_m_per_s": impact_speed,
-        "hertz_time_s": th,
-        "steps_per_hertz_time": th / dt,
-    }
+    report = material_time_step(mat, radius, impact_speed, fraction)
     if json_out:
-        print_json(data)
+        print_json(report.to_dict())
         return
     print_table(
         "DEM time step",
         ["quantity", "value"],
         [
-            ["Rayleigh time [s]", tr],
-            [f"recommended step ({fraction:.0%} T_R) [s]", dt],
-            [f"Hertz contact time at {impact_speed:g} m/s [s]", th],
-            ["steps per contact", th / dt],
+            ["Rayleigh time [s]", report.rayleigh_time_s],
+            [f"recommended step ({fraction:.0%} T_R) [s]", report.recommended_dt_s],
+            [f"Hertz contact time at {impact_speed:g} m/s [s]", report.hertz_time_s],
+            ["steps per contact", report.steps_per_hertz_time],
         ],
     )
 
@@ -97,68 +77,25 @@ def settle(
     json_out: bool = typer.Option(False, "--json", help="Machine-readable output."),
 ) -> None:
     """Pour spheres into a box (floor and four side planes) and let them settle."""
-    import time as wallclock
+    from ..dem import Interaction
+    from ..dem.demo import settle_spheres
 
-    import numpy as np
-
-    from ..dem import Box, Interaction, Simulation
-    from ..dem.insertion import BoxRegion
-    from ..errors import InputError
-
-    for name, value in (
-        ("--count", count),
-        ("--radius", radius),
-        ("--width", width),
-        ("--height", height),
-        ("--time", time),
-    ):
-        if not (value > 0 and math.isfinite(value)):
-            raise InputError(field=name, value=value, allowed="must be > 0")
-    t0 = wallclock.perf_counter()
-    mat = _material(density, poisson, None, youngs_modulus)
-    sim = Simulation(
-        Box((0, 0, -radius), (width, width, height + 4 * radius)), dt=dt, seed=seed, threads=threads
-    )
-    sim.set_interaction(
-        mat,
-        mat,
+    result = settle_spheres(
+        _material(density, poisson, None, youngs_modulus),
         Interaction(restitution, friction, rolling_friction=rolling_friction, rolling_model=rolling_model),
+        count=count,
+        radius=radius,
+        width=width,
+        height=height,
+        max_time=time,
+        dt=dt,
+        seed=seed,
+        threads=threads,
+        progress=not json_out,
     )
-    for k, (p, n) in enumerate(
-        [
-            ((0, 0, 0), (0, 0, 1)),
-            ((0, 0, 0), (1, 0, 0)),
-            ((width, 0, 0), (-1, 0, 0)),
-            ((0, 0, 0), (0, 1, 0)),
-            ((0, width, 0), (0, -1, 0)),
-        ]
-    ):
-        sim.add_plane(p, n, mat, name="floor" if k == 0 else f"side{k}")
-    sim.fill(BoxRegion((0, 0, 0), (width, width, height)), count=count, radius=radius, material=mat)
-    if dt is not None:
-        sim.dt = dt
-    result = sim.settle(time, ke_threshold_per_particle=1e-8, progress=not json_out)
-    tops = sim.spheres.positions[:, 2] + sim.spheres.radii
-    bed = float(np.percentile(tops, 95))
-    stats = sim.contact_statistics()
     if vtk is not None:
-        sim.write_vtk(vtk)
-    weight = float(sim.particles.masses.sum() * 9.81)
-    data = {
-        "particles": len(sim.particles),
-        "placed_fraction": len(sim.particles) / count,
-        "dt_s": sim.dt,
-        "simulated_time_s": sim.time,
-        "settled": bool(result["settled"]),
-        "kinetic_energy_per_particle_J": result["kinetic_energy_per_particle"],
-        "bed_height_m": bed,
-        "bulk_solid_fraction": float(sim.particles.masses.sum() / density) / (width * width * bed),
-        "coordination": stats["coordination"],
-        "floor_force_N": float(-sim.planes[0].force[2]),
-        "weight_N": weight,
-        "removed": sim.removed_count,
-        "wall_time_s": wallclock.perf_counter() - t0,
-    }
+        result.simulation.write_vtk(vtk)
+    data = result.to_dict()
     if json_out:
         print_json(data)
         return

@@ -10,9 +10,7 @@ Units: SI throughout (m, s, kg, N, Pa, rad).
 
 from __future__ import annotations
 
-import json
 import math
-import time as _wallclock
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,48 +19,28 @@ from typing import Any
 import numba
 import numpy as np
 
+from ..constants import GRAVITY
 from ..errors import InputError, SimulationError
 from . import _kernels as K
-from .clump import ClumpTemplate, quat_conjugate, quat_from_matrix, quat_multiply, quat_to_matrix
+from . import checkpoint, diagnostics, particles
+from . import walls as _walls
+from ._inputs import vec3 as _vec3
+from .checkpoint import CHECKPOINT_FORMAT  # noqa: F401 - old import path
+from .clump import ClumpTemplate, quat_to_matrix
 from .contact import (
     ROLL_EPSD,
     Interaction,
     Material,
-    effective_mass,
-    effective_radius,
-    hertz_contact_time,
     interaction_table,
     rayleigh_time,
 )
+from .diagnostics import SettleStatus
+from .particles import ParticleView, SphereView
+from .reporters import ProgressReporter, Reporter, write_snapshot
+from .walls import ForceHistory, Plane, Wall
 
 __all__ = ["Box", "Plane", "ForceHistory", "Simulation"]
 
-CHECKPOINT_FORMAT = "wheelloader-dem-1"
-
-
-def _vec3(name: str, value: Any) -> np.ndarray:
-    try:
-        v = np.asarray(value, dtype=np.float64).reshape(3)
-    except (TypeError, ValueError):
-        raise InputError(field=name, value=value, allowed="must be 3 numbers") from None
-    if not np.all(np.isfinite(v)):
-        raise InputError(field=name, value=v.tolist(), allowed="must be finite")
-    return v
-
-
-def _points(name: str, value: Any, n: int | None = None) -> np.ndarray:
-    try:
-        a = np.array(value, dtype=np.float64, ndmin=2)
-    except (TypeError, ValueError):
-        raise InputError(field=name, value=value, allowed="must be an (n, 3) array of numbers") from None
-    if a.ndim != 2 or a.shape[1] != 3 or (n is not None and a.shape[0] != n):
-        raise InputError(
-            field=name, value=a.shape, allowed=f"must have shape ({n if n is not None else 'n'}, 3)"
-        )
-    bad = np.flatnonzero(~np.all(np.isfinite(a), axis=1))
-    if bad.size:
-        raise InputError(field=f"{name}[{bad[0]}]", value=a[bad[0]].tolist(), allowed="must be finite")
-    return np.ascontiguousarray(a)
 
 
 @dataclass(frozen=True)
@@ -94,188 +72,9 @@ class Box:
         return self.hi - self.lo
 
 
-class ForceHistory:
-    """Sampled wall load: ``time`` (k,) [s], ``force`` (k,3) [N], ``torque`` (k,3) [N m].
-
-    Each sample is the average over the sampling interval (``Simulation(sensor_every=...)``
-    steps) of the force and torque the particles exert on the wall.
-    """
-
-    def __init__(self) -> None:
-        self._t: list[np.ndarray] = []
-        self._f: list[np.ndarray] = []
-        self._m: list[np.ndarray] = []
-
-    def record(self, t: Any, force: Any, torque: Any) -> None:
-        """Append samples (scalars or arrays of times with (k,3) force/torque)."""
-        self._t.append(np.atleast_1d(np.asarray(t, dtype=np.float64)))
-        self._f.append(np.asarray(force, dtype=np.float64).reshape(-1, 3))
-        self._m.append(np.asarray(torque, dtype=np.float64).reshape(-1, 3))
-
-    @property
-    def time(self) -> np.ndarray:
-        return np.concatenate(self._t) if self._t else np.zeros(0)
-
-    @property
-    def force(self) -> np.ndarray:
-        return np.concatenate(self._f) if self._f else np.zeros((0, 3))
-
-    @property
-    def torque(self) -> np.ndarray:
-        return np.concatenate(self._m) if self._m else np.zeros((0, 3))
-
-    def __len__(self) -> int:
-        return int(sum(len(t) for t in self._t))
-
-
-class Plane:
-    """An infinite plane wall through ``point`` [m] with unit ``normal`` pointing into the domain.
-
-    ``force`` (3,) [N] and ``torque`` (3,) [N m] (about ``reference_point``) are the load
-    the particles exerted on the plane during the last step; ``history`` is sampled.
-    """
-
-    def __init__(
-        self, point: Any, normal: Any, material: Material, name: str, reference_point: Any = None
-    ) -> None:
-        self.point = _vec3("point", point)
-        nrm = _vec3("normal", normal)
-        length = float(np.linalg.norm(nrm))
-        if length == 0.0:
-            raise InputError(field="normal", value=nrm.tolist(), allowed="must be a non-zero vector")
-        self.normal = nrm / length
-        self.material = material
-        self.name = name
-        self.reference_point = (
-            self.point.copy() if reference_point is None else _vec3("reference_point", reference_point)
-        )
-        self.force = np.zeros(3)
-        self.torque = np.zeros(3)
-        self.history = ForceHistory()
-
-    def __repr__(self) -> str:
-        return f"Plane(name={self.name!r}, point={self.point.tolist()}, normal={self.normal.tolist()})"
-
-
-class _Particles:
-    """Rigid bodies (spheres and clumps) in id order; every property returns a copy."""
-
-    def __init__(self, sim: Simulation) -> None:
-        self._sim = sim
-
-    def _get(self, key: str) -> np.ndarray:
-        sim = self._sim
-        order = sim._body_order()
-        if not sim._rigid and key in ("pos", "vel", "omg"):
-            return sim._s[key][order].copy()  # plain spheres: sphere i is body i
-        return sim._b[key][order].copy()
-
-    @property
-    def ids(self) -> np.ndarray:
-        """Particle ids (int64, ascending)."""
-        return self._get("uid")
-
-    @property
-    def positions(self) -> np.ndarray:
-        """Centres of mass [m] (n,3)."""
-        return self._get("pos")
-
-    @property
-    def velocities(self) -> np.ndarray:
-        """Centre-of-mass velocities [m/s] (n,3)."""
-        return self._get("vel")
-
-    @property
-    def angular_velocities(self) -> np.ndarray:
-        """World-frame angular velocities [rad/s] (n,3)."""
-        return self._get("omg")
-
-    @property
-    def orientations(self) -> np.ndarray:
-        """Orientation quaternions (w, x, y, z) of the template frame (n,4); identity for plain
-        spheres (their orientation is not integrated)."""
-        sim = self._sim
-        order = sim._body_order()
-        if not sim._rigid:
-            q = np.zeros((order.size, 4))
-            q[:, 0] = 1.0
-            return q
-        q = sim._b["q"][order]
-        qref = sim._b["qref"][order]
-        return quat_multiply(q, quat_conjugate(qref))
-
-    @property
-    def masses(self) -> np.ndarray:
-        """Masses [kg] (n,)."""
-        return self._get("mass")
-
-    @property
-    def principal_inertia(self) -> np.ndarray:
-        """Principal moments of inertia about the centre of mass [kg m^2] (n,3)."""
-        return self._get("inertia")
-
-    @property
-    def angular_momenta(self) -> np.ndarray:
-        """World-frame angular momenta about the centres of mass [kg m^2/s] (n,3)."""
-        sim = self._sim
-        order = sim._body_order()
-        if sim._rigid:
-            return sim._b["L"][order].copy()
-        return sim._s["omg"][order] * sim._b["inertia"][order]
-
-    def __len__(self) -> int:
-        return int(self._sim._b["uid"].shape[0])
-
-
-class _Spheres:
-    """Constituent spheres, ordered by particle id then sphere; every property returns a copy."""
-
-    def __init__(self, sim: Simulation) -> None:
-        self._sim = sim
-
-    def _get(self, key: str) -> np.ndarray:
-        sim = self._sim
-        return sim._s[key][sim._sphere_order()].copy()
-
-    @property
-    def positions(self) -> np.ndarray:
-        """Sphere centres [m] (n,3)."""
-        return self._get("pos")
-
-    @property
-    def radii(self) -> np.ndarray:
-        """Radii [m] (n,)."""
-        return self._get("rad")
-
-    @property
-    def velocities(self) -> np.ndarray:
-        """Sphere-centre velocities [m/s] (n,3)."""
-        return self._get("vel")
-
-    @property
-    def angular_velocities(self) -> np.ndarray:
-        """Angular velocities [rad/s] (n,3) (the body's, for clump spheres)."""
-        return self._get("omg")
-
-    @property
-    def body(self) -> np.ndarray:
-        """Id of the particle each sphere belongs to (n,) int64."""
-        sim = self._sim
-        order = sim._sphere_order()
-        return sim._b["uid"][sim._s["body"][order]].copy()
-
-    @property
-    def contact_force_magnitude(self) -> np.ndarray:
-        """Magnitude of the net contact force on each sphere in the last step [N] (n,)."""
-        return np.linalg.norm(self._get("force"), axis=1)
-
-    @property
-    def forces(self) -> np.ndarray:
-        """Net contact force on each sphere in the last step (gravity excluded) [N] (n,3)."""
-        return self._get("force")
-
-    def __len__(self) -> int:
-        return int(self._sim._s["uid"].shape[0])
+# former names of the views, kept for scripts that import them
+_Particles = ParticleView
+_Spheres = SphereView
 
 
 _SPHERE_KEYS_F3 = ("pos", "vel", "omg", "force", "torque", "ref", "off")
@@ -298,6 +97,7 @@ class Simulation:
     domain : Box
         The simulation box (periodic axes allowed).
     gravity : (3,) [m/s^2]
+        Default: :data:`wheelloader.constants.GRAVITY` downwards along -z.
     dt : float, optional
         Time step [s]; ``None`` picks ``dt_fraction`` x the Rayleigh time of the
         smallest sphere when the run starts. A step above the Rayleigh time (the
@@ -326,7 +126,7 @@ class Simulation:
     def __init__(
         self,
         domain: Box | None = None,
-        gravity: Any = (0.0, 0.0, -9.81),
+        gravity: Any = (0.0, 0.0, -GRAVITY),
         dt: float | None = None,
         seed: int = 0,
         *,
@@ -514,27 +314,7 @@ class Simulation:
                 best = min(best, rayleigh_time(r, m.density, m.shear_modulus, m.poisson_ratio))
         return best
 
-    def time_step_report(self, impact_speed: float | None = None) -> dict[str, float]:
-        """Rayleigh time, recommended and current step, Hertz time at the largest impact speed [s]."""
-        v = self.max_impact_speed if impact_speed is None else float(impact_speed)
-        tr = self.rayleigh_time()
-        sel = int(np.argmin(self._s["rad"]))
-        m = self.materials[int(self._s["mat"][sel])]
-        r = float(self._s["rad"][sel])
-        mass = m.density * 4.0 / 3.0 * math.pi * r**3
-        tab = self._get_tables()
-        k = int(self._s["mat"][sel])
-        th = hertz_contact_time(
-            effective_mass(mass, mass), effective_radius(r, r), float(tab["e_star"][k, k]), v
-        )
-        return {
-            "rayleigh_time": tr,
-            "recommended_dt": self.dt_fraction * tr,
-            "dt": self.dt,
-            "hertz_time": th,
-            "impact_speed": v,
-            "steps_per_hertz_time": th / self.dt,
-        }
+    time_step_report = diagnostics.time_step_report
 
     @property
     def dt(self) -> float:
@@ -566,70 +346,14 @@ class Simulation:
         self._dt = v
 
     # ------------------------------------------------------------------ adding particles
-    def _check_overlaps(self, pos: np.ndarray, rad: np.ndarray, body: np.ndarray, name: str) -> None:
-        """Reject overlaps beyond the tolerance among the new spheres and with existing ones."""
-        from scipy.spatial import cKDTree
-
-        all_pos = np.concatenate([self._s["pos"], pos])
-        all_rad = np.concatenate([self._s["rad"], rad])
-        all_body = np.concatenate([self._s["body"] + 0, body + 10**15])
-        n_old = self._s["pos"].shape[0]
-        if all_pos.shape[0] < 2:
-            return
-        wrapped, boxsize = self._periodic_coordinates(all_pos, float(all_rad.max()))
-        tree = cKDTree(wrapped, boxsize=boxsize)
-        pairs = tree.query_pairs(2.0 * float(all_rad.max()), output_type="ndarray")
-        if pairs.size == 0:
-            return
-        pairs = pairs[(pairs[:, 0] >= n_old) | (pairs[:, 1] >= n_old)]
-        pairs = pairs[all_body[pairs[:, 0]] != all_body[pairs[:, 1]]]
-        if pairs.size == 0:
-            return
-        d = wrapped[pairs[:, 0]] - wrapped[pairs[:, 1]]
-        if boxsize is not None:
-            d -= boxsize * np.round(d / boxsize)
-        dist = np.linalg.norm(d, axis=1)
-        rmin = np.minimum(all_rad[pairs[:, 0]], all_rad[pairs[:, 1]])
-        overlap = all_rad[pairs[:, 0]] + all_rad[pairs[:, 1]] - dist
-        bad = np.flatnonzero(overlap > self.overlap_tolerance * rmin)
-        if bad.size:
-            p = pairs[bad[0]]
-            k = int(max(p) - n_old)
-            raise InputError(
-                field=f"{name}[{k}]",
-                value=all_pos[max(p)].tolist(),
-                allowed=f"initial overlaps must not exceed {self.overlap_tolerance:g} x the smaller "
-                f"radius (overlap here {overlap[bad[0]]:.3g} m)",
-            )
-
-    def _append(self, sph: dict[str, np.ndarray], bod: dict[str, np.ndarray]) -> np.ndarray:
-        nb_old = self._b["uid"].shape[0]
-        sph["body"] = sph["body"] + nb_old
-        for k in self._s:
-            if k in _RIGID_SPHERE_KEYS and not self._rigid:
-                continue  # plain-sphere runs do not store rigid-body state (memory)
-            self._s[k] = np.ascontiguousarray(np.concatenate([self._s[k], sph[k]]))
-        for k in self._b:
-            if k in _RIGID_BODY_KEYS and not self._rigid:
-                continue
-            self._b[k] = np.ascontiguousarray(np.concatenate([self._b[k], bod[k]]))
-        n = self._s["uid"].shape[0]
-        for name in ("_p_ht", "_p_hr"):
-            old = getattr(self, name)
-            if old.shape[0] > 0:
-                new = np.zeros((old.shape[0], n, 3))
-                new[:, : old.shape[1]] = old
-                setattr(self, name, new)
-        if self.meshes:
-            extra = self._empty_mesh_slots(n - self._mc["mesh"].shape[0])
-            self._mc = {k: np.ascontiguousarray(np.concatenate([self._mc[k], extra[k]])) for k in self._mc}
-        self._flags[K.F_MESH_REBUILD] = 1
-        self._grow_uid_map()
-        self._flags[K.F_FORCE_REBUILD] = 1
-        self._invalidate_order()
-        if self._dt_user is None:
-            self._dt = None
-        return bod["uid"].copy()
+    # the functions of wheelloader.dem.particles, bound as methods (their first argument is the
+    # simulation): add_spheres, add_clumps, fill and the helpers they share
+    add_spheres = particles.add_spheres
+    add_clumps = particles.add_clumps
+    fill = particles.fill
+    _check_overlaps = particles.check_overlaps
+    _append = particles.append
+    _become_rigid = particles.become_rigid
 
     def _grow_uid_map(self) -> None:
         need = self._next_sphere + 1
@@ -638,319 +362,10 @@ class Simulation:
             grown[: self._row_of_uid.shape[0]] = self._row_of_uid
             self._row_of_uid = grown
 
-    def _kinematics(self, n: int, velocities: Any, angular_velocities: Any) -> tuple[np.ndarray, np.ndarray]:
-        vel = np.zeros((n, 3)) if velocities is None else _points("velocities", velocities, n)
-        omg = (
-            np.zeros((n, 3))
-            if angular_velocities is None
-            else _points("angular_velocities", angular_velocities, n)
-        )
-        return vel, omg
-
-    def add_spheres(
-        self,
-        positions: Any,
-        radii: Any,
-        material: Material,
-        velocities: Any = None,
-        angular_velocities: Any = None,
-    ) -> np.ndarray:
-        """Add plain spheres: ``positions`` (n,3) [m], ``radii`` (n,) or scalar [m].
-
-        Returns the new particle ids (n,) int64.
-        """
-        pos = _points("positions", positions)
-        n = pos.shape[0]
-        try:
-            rad = np.broadcast_to(np.asarray(radii, dtype=np.float64), (n,)).copy()
-        except ValueError:
-            raise InputError(
-                field="radii", value=np.shape(radii), allowed=f"must be a scalar or shape ({n},)"
-            ) from None
-        bad = np.flatnonzero(~(rad > 0.0) | ~np.isfinite(rad))
-        if bad.size:
-            raise InputError(
-                field=f"radii[{bad[0]}]", value=float(rad[bad[0]]), allowed="must be finite and > 0 m"
-            )
-        vel, omg = self._kinematics(n, velocities, angular_velocities)
-        k = self._material_index(material)
-        self._check_overlaps(pos, rad, np.arange(n), "positions")
-        mass = material.density * 4.0 / 3.0 * math.pi * rad**3
-        inertia = 0.4 * mass * rad**2
-        sph = self._empty_spheres(n)
-        sph.update(
-            pos=pos.copy(),
-            vel=vel,
-            omg=omg,
-            ref=pos.copy(),
-            rad=rad,
-            meff=mass,
-            ieff=inertia,
-            invm=1.0 / mass,
-            invI=1.0 / inertia,
-            mat=np.full(n, k, dtype=np.int64),
-            uid=np.arange(self._next_sphere, self._next_sphere + n, dtype=np.int64),
-            body=np.arange(n, dtype=np.int64),
-        )
-        bod = self._empty_bodies(n)
-        bod.update(
-            pos=pos.copy(),
-            vel=vel.copy(),
-            omg=omg.copy(),
-            L=omg * inertia[:, None],
-            invI=np.repeat(1.0 / inertia[:, None], 3, axis=1),
-            inertia=np.repeat(inertia[:, None], 3, axis=1),
-            invm=1.0 / mass,
-            mass=mass,
-            scale=rad.copy(),
-            uid=np.arange(self._next_body, self._next_body + n, dtype=np.int64),
-            nsph=np.ones(n, dtype=np.int64),
-            template=np.full(n, -1, dtype=np.int64),
-        )
-        bod["q"][:, 0] = 1.0
-        bod["qref"][:, 0] = 1.0
-        self._next_sphere += n
-        self._next_body += n
-        return self._append(sph, bod)
-
-    def add_clumps(
-        self,
-        template: ClumpTemplate,
-        positions: Any,
-        material: Material,
-        orientations: Any = None,
-        scale: Any = 1.0,
-        velocities: Any = None,
-        angular_velocities: Any = None,
-    ) -> np.ndarray:
-        """Add multi-sphere clumps of ``template`` with centres of mass at ``positions`` (n,3) [m].
-
-        ``orientations`` (n,4) w-x-y-z quaternions of the template frame (default identity),
-        ``scale`` scalar or (n,) size factor, ``angular_velocities`` world frame [rad/s].
-        Returns the new particle ids.
-        """
-        if not isinstance(template, ClumpTemplate):
-            raise InputError(field="template", value=template, allowed="must be a dem.ClumpTemplate")
-        pos = _points("positions", positions)
-        n = pos.shape[0]
-        try:
-            sc = np.broadcast_to(np.asarray(scale, dtype=np.float64), (n,)).copy()
-        except ValueError:
-            raise InputError(
-                field="scale", value=np.shape(scale), allowed=f"must be a scalar or shape ({n},)"
-            ) from None
-        bad = np.flatnonzero(~(sc > 0.0) | ~np.isfinite(sc))
-        if bad.size:
-            raise InputError(
-                field=f"scale[{bad[0]}]", value=float(sc[bad[0]]), allowed="must be finite and > 0"
-            )
-        if orientations is None:
-            qu = np.zeros((n, 4))
-            qu[:, 0] = 1.0
-        else:
-            try:
-                qu = np.array(orientations, dtype=np.float64).reshape(n, 4)
-            except ValueError:
-                raise InputError(
-                    field="orientations", value=np.shape(orientations), allowed=f"must have shape ({n}, 4)"
-                ) from None
-            norm = np.linalg.norm(qu, axis=1)
-            bad = np.flatnonzero(~(norm > 0.0) | ~np.isfinite(norm))
-            if bad.size:
-                raise InputError(
-                    field=f"orientations[{bad[0]}]",
-                    value=qu[bad[0]].tolist(),
-                    allowed="must be a finite non-zero quaternion (w, x, y, z)",
-                )
-            qu = qu / norm[:, None]
-        vel, omg = self._kinematics(n, velocities, angular_velocities)
-        k = self._material_index(material)
-        if template not in self.templates:
-            self.templates.append(template)
-        tid = self.templates.index(template)
-        self._become_rigid()
-        props = template.properties
-        qref = quat_from_matrix(props.axes)
-        q = quat_multiply(qu, qref[None, :])
-        rot = quat_to_matrix(q)
-        ks = template.radii.size
-        off_unit = template.body_offsets(1.0)
-        mass = material.density * props.volume * sc**3
-        inertia = material.density * props.principal_moments[None, :] * sc[:, None] ** 5
-        off = (off_unit[None, :, :] * sc[:, None, None]).reshape(n * ks, 3)
-        spos = (pos[:, None, :] + np.einsum("nij,nkj->nki", rot, off.reshape(n, ks, 3))).reshape(n * ks, 3)
-        rad = (template.radii[None, :] * sc[:, None]).ravel()
-        self._check_overlaps(spos, rad, np.repeat(np.arange(n), ks), "positions")
-        # world angular momentum L = R I R^T w
-        L = np.einsum("nij,nj->ni", rot, inertia * np.einsum("nji,nj->ni", rot, omg))
-        sph = self._empty_spheres(n * ks)
-        body = np.repeat(np.arange(n, dtype=np.int64), ks)
-        sph.update(
-            pos=spos,
-            ref=spos.copy(),
-            off=off,
-            rad=rad,
-            meff=mass[body],
-            ieff=inertia.min(axis=1)[body],
-            invm=1.0 / mass[body],
-            invI=1.0 / inertia.min(axis=1)[body],
-            mat=np.full(n * ks, k, dtype=np.int64),
-            uid=np.arange(self._next_sphere, self._next_sphere + n * ks, dtype=np.int64),
-            body=body,
-        )
-        sph["omg"] = omg[body]
-        sph["vel"] = vel[body] + np.cross(omg[body], spos - pos[body])
-        bod = self._empty_bodies(n)
-        bod.update(
-            pos=pos.copy(),
-            vel=vel,
-            L=L,
-            omg=omg.copy(),
-            invI=1.0 / inertia,
-            inertia=inertia,
-            invm=1.0 / mass,
-            mass=mass,
-            scale=sc,
-            q=q,
-            qref=np.repeat(qref[None, :], n, axis=0),
-            uid=np.arange(self._next_body, self._next_body + n, dtype=np.int64),
-            nsph=np.full(n, ks, dtype=np.int64),
-            template=np.full(n, tid, dtype=np.int64),
-        )
-        self._next_sphere += n * ks
-        self._next_body += n
-        return self._append(sph, bod)
-
-    def fill(
-        self,
-        region: Any,
-        count: int | None = None,
-        volume: float | None = None,
-        radius: Any = None,
-        template: ClumpTemplate | None = None,
-        material: Material | None = None,
-        size_distribution: Any = None,
-        seed: int | None = None,
-        velocity: Any = (0.0, 0.0, 0.0),
-        max_attempts_per_particle: int = 1000,
-    ) -> np.ndarray:
-        """Fill ``region`` with a random loose packing of spheres or clumps, without overlaps.
-
-        Give ``count`` (number of particles) or ``volume`` (target solid volume [m^3]).
-        Spheres: ``radius`` [m] as a number or a size distribution (``dem.Uniform`` ...).
-        Clumps: ``template`` with ``size_distribution`` of scale factors (default 1) and
-        uniformly random orientations. Reproducible by ``seed`` (default: the simulation's
-        generator). Particles do not overlap existing ones. If the region is full, fewer are
-        placed and a warning says how many. Returns the new particle ids.
-        """
-        import warnings
-
-        from .distributions import Constant, SizeDistribution
-        from .insertion import Region, count_for_volume, random_loose_packing, random_quaternions
-
-        if not isinstance(region, Region):
-            raise InputError(
-                field="region", value=region, allowed="must be a dem BoxRegion, CylinderRegion or MeshRegion"
-            )
-        if material is None:
-            raise InputError(field="material", value=None, allowed="fill needs a dem.Material")
-        if (count is None) == (volume is None):
-            raise InputError(
-                field="count", value=(count, volume), allowed="give exactly one of count or volume"
-            )
-        rng = self._rng if seed is None else np.random.default_rng(seed)
-        dist = size_distribution
-        if template is None:
-            if dist is None:
-                dist = radius
-            if dist is None:
-                raise InputError(
-                    field="radius", value=None, allowed="give radius (a number or a distribution) [m]"
-                )
-            unit_volume = 4.0 / 3.0 * math.pi
-        else:
-            if dist is None:
-                dist = Constant(1.0)
-            unit_volume = template.volume
-        if not isinstance(dist, SizeDistribution):
-            dist = Constant(float(dist))
-        if count is not None:
-            if int(count) < 1:
-                raise InputError(field="count", value=count, allowed="must be >= 1")
-            sizes = dist.sample(int(count), rng)
-        else:
-            if not (float(volume) > 0.0):
-                raise InputError(field="volume", value=volume, allowed="must be > 0 m^3")
-            _, sizes = count_for_volume(dist, unit_volume, float(volume), rng, return_sizes=True)
-        bounding = sizes * (template.bounding_radius if template is not None else 1.0)
-        pos, idx = random_loose_packing(
-            region,
-            bounding,
-            rng,
-            max_attempts_per_particle=max_attempts_per_particle,
-            existing_positions=self._s["pos"],
-            existing_radii=self._s["rad"],
-        )
-        if idx.size < sizes.size:
-            warnings.warn(
-                f"fill: the region is full, placed {idx.size} of {sizes.size} particles",
-                UserWarning,
-                stacklevel=2,
-            )
-        if idx.size == 0:
-            return np.zeros(0, dtype=np.int64)
-        vel = np.broadcast_to(_vec3("velocity", velocity), (idx.size, 3))
-        if template is None:
-            return self.add_spheres(pos, sizes[idx], material, velocities=vel)
-        q = random_quaternions(idx.size, rng)
-        return self.add_clumps(template, pos, material, orientations=q, scale=sizes[idx], velocities=vel)
-
-    def _become_rigid(self) -> None:
-        """Switch to rigid-body integration (first clump): bodies take over the sphere state."""
-        if self._rigid:
-            return
-        b, s = self._b, self._s
-        n = s["uid"].shape[0]
-        b["pos"] = s["pos"].copy()
-        b["vel"] = s["vel"].copy()
-        b["omg"] = s["omg"].copy()
-        b["L"] = s["omg"] * b["inertia"]
-        b["force"] = s["force"].copy()
-        b["torque"] = s["torque"].copy()
-        b["invI"] = 1.0 / b["inertia"]
-        b["q"] = np.zeros((n, 4))
-        b["q"][:, 0] = 1.0
-        b["qref"] = b["q"].copy()
-        s["off"] = np.zeros((n, 3))
-        self._rigid = True
-
     # ------------------------------------------------------------------ walls
-    def add_plane(
-        self,
-        point: Any = (0.0, 0.0, 0.0),
-        normal: Any = (0.0, 0.0, 1.0),
-        material: Material | None = None,
-        name: str | None = None,
-        reference_point: Any = None,
-    ) -> Plane:
-        """Add an infinite plane wall; ``normal`` points to the side the particles are on."""
-        if material is None:
-            raise InputError(field="material", value=None, allowed="a plane needs a dem.Material")
-        self._material_index(material)
-        name = name or f"plane{len(self.planes)}"
-        if any(w.name == name for w in self.planes + self.meshes):
-            raise InputError(field="name", value=name, allowed="wall names must be unique")
-        plane = Plane(point, normal, material, name, reference_point)
-        self.planes.append(plane)
-        n = self._s["uid"].shape[0]
-        for name in ("_p_ht", "_p_hr"):
-            grown = np.zeros((len(self.planes), n, 3))
-            old = getattr(self, name)
-            if old.shape == (len(self.planes) - 1, n, 3):
-                grown[:-1] = old
-            setattr(self, name, grown)
-        self._resize_walls()
-        return plane
+    # the functions of wheelloader.dem.walls, bound as methods
+    add_plane = _walls.add_plane
+    add_mesh = _walls.add_mesh
 
     def _resize_walls(self) -> None:
         w = len(self.planes) + len(self.meshes)
@@ -970,32 +385,6 @@ class Simulation:
             "ht": np.zeros((n, KS, 3)),
             "hr": np.zeros((n, KS, 3)),
         }
-
-    def add_mesh(
-        self,
-        vertices: Any,
-        faces: Any,
-        material: Material | None = None,
-        name: str | None = None,
-        motion: Any = None,
-        reference_point: Any = (0.0, 0.0, 0.0),
-    ) -> Any:
-        """Add a triangle-mesh wall (vertices (n,3) [m] in its body frame, faces (m,3)).
-
-        ``motion``: None (fixed, body frame = world frame), a :class:`PrescribedMotion` or a
-        callable ``t -> (position, quaternion)``; ``reference_point`` (body frame [m]) is the
-        point about which the sensor torque is taken. Returns the :class:`MeshWall`.
-        """
-        from .mesh import MeshWall
-
-        if material is None:
-            raise InputError(field="material", value=None, allowed="a mesh needs a dem.Material")
-        self._material_index(material)
-        name = name or f"mesh{len(self.meshes)}"
-        if any(w.name == name for w in self.walls):
-            raise InputError(field="name", value=name, allowed="wall names must be unique")
-        wall = MeshWall(vertices, faces, material, name=name, motion=motion, reference_point=reference_point)
-        return self._attach_mesh(wall)
 
     def _attach_mesh(self, wall: Any) -> Any:
         self.meshes.append(wall)
@@ -1084,7 +473,7 @@ class Simulation:
         )
 
     @property
-    def walls(self) -> list[Any]:
+    def walls(self) -> list[Wall]:
         """Planes then meshes, in the order of the force sensors."""
         return list(self.planes) + list(self.meshes)
 
@@ -1432,7 +821,8 @@ class Simulation:
         self._keep_bodies(order)
 
     def run(self, duration: float, progress: bool = True) -> None:
-        """Advance by ``duration`` [s] (rounded to whole steps) with a progress bar (rich)."""
+        """Advance by ``duration`` [s] (rounded to whole steps); ``progress`` attaches a
+        :class:`~wheelloader.dem.reporters.ProgressReporter` (rich bar) for the run."""
         try:
             d = float(duration)
         except (TypeError, ValueError):
@@ -1444,33 +834,13 @@ class Simulation:
         if not progress:
             self._advance(n)
             return
-        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
-
-        t_end = self.time + n * self.dt
-        with Progress(
-            TextColumn("DEM"),
-            BarColumn(),
-            TextColumn("t = {task.fields[t]:.4g} / {task.fields[te]:.4g} s"),
-            TextColumn("{task.fields[rate]:.3g} steps/s"),
-            TimeRemainingColumn(),
-            transient=True,
-        ) as bar:
-            task = bar.add_task("run", total=n, t=self.time, te=t_end, rate=0.0)
-            done = 0
-            chunk = 200
-            t0 = _wallclock.perf_counter()
-            while done < n:
-                k = min(chunk, n - done)
-                c0 = _wallclock.perf_counter()
-                self._advance(k)
-                elapsed = _wallclock.perf_counter() - c0
-                done += k
-                # aim at about 0.3 s of wall time per progress update
-                if elapsed > 0:
-                    chunk = int(min(max(50, k * 0.3 / elapsed), 20000))
-                bar.update(
-                    task, completed=done, t=self.time, rate=done / max(_wallclock.perf_counter() - t0, 1e-9)
-                )
+        bar = ProgressReporter(n, self.time, self.time + n * self.dt, first_step=self.step_count)
+        self._writers.append(bar)
+        try:
+            with bar:
+                self._advance(n)
+        finally:
+            self._writers.remove(bar)
 
     def settle(
         self,
@@ -1478,12 +848,12 @@ class Simulation:
         ke_threshold_per_particle: float = 1e-7,
         check_interval: float = 0.01,
         progress: bool = False,
-    ) -> dict[str, float]:
+    ) -> SettleStatus:
         """Run until the kinetic energy per particle falls below ``ke_threshold_per_particle`` [J]
         (checked every ``check_interval`` [s]) or ``max_time`` [s] has passed.
 
         Returns ``time`` (simulated time spent [s]), ``kinetic_energy_per_particle`` [J] and
-        ``settled`` (bool as 0/1).
+        ``settled``.
         """
         for name, v in (
             ("max_time", max_time),
@@ -1500,12 +870,8 @@ class Simulation:
             n_body = max(len(self.particles), 1)
             ke = self.kinetic_energy() / n_body
             if ke < ke_threshold_per_particle:
-                return {"time": self.time - t0, "kinetic_energy_per_particle": ke, "settled": 1}
-        return {
-            "time": self.time - t0,
-            "kinetic_energy_per_particle": ke,
-            "settled": int(ke < ke_threshold_per_particle),
-        }
+                break
+        return SettleStatus(self.time - t0, ke, bool(ke < ke_threshold_per_particle))
 
     # ------------------------------------------------------------------ diagnostics
     def kinetic_energy(self) -> float:
@@ -1529,352 +895,36 @@ class Simulation:
         c = self._centres()
         return float(-np.sum(self._b["mass"] * (c @ self.gravity)))
 
-    def elastic_energy(self) -> float:
-        """Elastic Hertz normal energy 8/15 E* sqrt(R*) d^2.5 stored in the current contacts [J]."""
-        tab = self._get_tables()
-        pairs, overlap, r_star, e_star = self._pair_overlaps(tab)
-        energy = float(np.sum(8.0 / 15.0 * e_star * np.sqrt(r_star) * overlap**2.5))
-        for plane in self.planes:
-            h = (self._s["pos"] - plane.point) @ plane.normal
-            d = self._s["rad"] - h
-            sel = d > 0
-            kw = self._material_index(plane.material)
-            es = tab["e_star"][self._s["mat"][sel], kw]
-            energy += float(np.sum(8.0 / 15.0 * es * np.sqrt(self._s["rad"][sel]) * d[sel] ** 2.5))
-        return energy
-
-    def _periodic_coordinates(self, pos: np.ndarray, rmax: float) -> tuple[np.ndarray, np.ndarray | None]:
-        """Positions wrapped for a periodic cKDTree and its box size (None without periodic axes)."""
-        per = np.array(self.domain.periodic)
-        if not np.any(per) or pos.shape[0] == 0:
-            return pos.copy(), None
-        # cKDTree periodic boxes need every axis; use a period far larger than the span on open ones
-        span = (pos.max(axis=0) - pos.min(axis=0)) + 10.0 * rmax + 1.0
-        lengths = np.where(per, self.domain.lengths, span * 4.0)
-        shift = np.where(per, self.domain.lo, pos.min(axis=0) - span)
-        return (pos - shift) % lengths, lengths
-
-    def _pair_overlaps(
-        self, tab: dict[str, np.ndarray]
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Overlapping sphere pairs of different bodies from the current positions."""
-        from scipy.spatial import cKDTree
-
-        s = self._s
-        n = s["uid"].shape[0]
-        if n < 2:
-            z = np.zeros(0)
-            return np.zeros((0, 2), dtype=np.int64), z, z, z
-        pos, boxsize = self._periodic_coordinates(s["pos"], float(s["rad"].max()))
-        tree = cKDTree(pos, boxsize=boxsize)
-        pairs = tree.query_pairs(2.0 * float(s["rad"].max()), output_type="ndarray")
-        if pairs.size == 0:
-            z = np.zeros(0)
-            return np.zeros((0, 2), dtype=np.int64), z, z, z
-        pairs = pairs[s["body"][pairs[:, 0]] != s["body"][pairs[:, 1]]]
-        d = pos[pairs[:, 0]] - pos[pairs[:, 1]]
-        if boxsize is not None:
-            d -= boxsize * np.round(d / boxsize)
-        dist = np.linalg.norm(d, axis=1)
-        ri, rj = s["rad"][pairs[:, 0]], s["rad"][pairs[:, 1]]
-        overlap = ri + rj - dist
-        sel = overlap > 0
-        pairs, overlap, ri, rj = pairs[sel], overlap[sel], ri[sel], rj[sel]
-        return (
-            pairs,
-            overlap,
-            ri * rj / (ri + rj),
-            tab["e_star"][s["mat"][pairs[:, 0]], s["mat"][pairs[:, 1]]],
-        )
-
-    def contact_statistics(self) -> dict[str, float]:
-        """Contacts with geometric overlap > 0 (as LIGGGHTS ``contact/atom`` counts them).
-
-        Returns ``particle_contacts`` (pairs of different particles; several sphere
-        contacts between the same two clumps count once), ``wall_contacts`` and
-        ``coordination`` = 2 particle_contacts / number of particles.
-        """
-        tab = self._get_tables()
-        pairs, _, _, _ = self._pair_overlaps(tab)
-        nb = self._b["uid"].shape[0]
-        if pairs.shape[0]:
-            bp = np.sort(self._s["body"][pairs], axis=1)
-            n_pc = int(np.unique(bp[:, 0] * (nb + 1) + bp[:, 1]).size)
-        else:
-            n_pc = 0
-        n_wc = 0
-        for plane in self.planes:
-            h = (self._s["pos"] - plane.point) @ plane.normal
-            n_wc += int(np.sum(self._s["rad"] - h > 0))
-        n_wc += self._mesh_contacts
-        return {
-            "particle_contacts": n_pc,
-            "wall_contacts": n_wc,
-            "coordination": 2.0 * n_pc / nb if nb else 0.0,
-        }
+    elastic_energy = diagnostics.elastic_energy
+    _periodic_coordinates = diagnostics.periodic_coordinates
+    contact_statistics = diagnostics.contact_statistics
 
     @property
     def neighbour_rebuilds(self) -> int:
         """Number of neighbour-list rebuilds so far."""
         return int(self._flags[K.F_TOTAL_REBUILDS])
 
-    # ------------------------------------------------------------------ output writers
-    def add_writer(self, writer: Any) -> None:
-        """Attach an output writer with ``due(step, time) -> bool`` and ``write(sim)`` (e.g. VTKWriter)."""
+    # ------------------------------------------------------------------ reporters
+    @property
+    def reporters(self) -> list[Reporter]:
+        """The attached reporters (the list itself: ``sim.reporters.append(VTKWriter(...))``);
+        each has ``due(step, time) -> bool`` and ``write(sim)``, see :mod:`wheelloader.dem.reporters`."""
+        return self._writers
+
+    def add_writer(self, writer: Reporter) -> None:
+        """Attach a reporter with ``due(step, time) -> bool`` and ``write(sim)`` (e.g. VTKWriter)."""
         if not (hasattr(writer, "due") and hasattr(writer, "write")):
             raise InputError(field="writer", value=writer, allowed="must have due(step, time) and write(sim)")
         self._writers.append(writer)
 
     def write_vtk(self, directory: str | Path, prefix: str = "frame") -> list[str]:
-        """Write the current particles and meshes as VTK files under ``directory``; returns the paths."""
-        from .vtk import write_mesh_vtk, write_particles_vtk
-
-        out = Path(directory)
-        out.mkdir(parents=True, exist_ok=True)
-        sp = self.spheres
-        files = [
-            write_particles_vtk(
-                str(out / f"{prefix}_particles_{self.step_count:08d}"),
-                sp.positions,
-                sp.radii,
-                {
-                    "radius": sp.radii,
-                    "velocity": sp.velocities,
-                    "angular_velocity": sp.angular_velocities,
-                    "body": sp.body.astype(np.float64),
-                    "contact_force_magnitude": sp.contact_force_magnitude,
-                },
-            )
-        ]
-        for mesh in self.meshes:
-            tris = mesh.triangles_world(self.time)
-            verts = tris.reshape(-1, 3)
-            faces = np.arange(verts.shape[0], dtype=np.int64).reshape(-1, 3)
-            files.append(
-                write_mesh_vtk(str(out / f"{prefix}_{mesh.name}_{self.step_count:08d}"), verts, faces)
-            )
-        return files
+        """Write the current particles and meshes as VTK files under ``directory``; returns the paths
+        (:func:`wheelloader.dem.reporters.write_snapshot`)."""
+        return write_snapshot(self, directory, prefix)
 
     # ------------------------------------------------------------------ checkpoint / restart
-    def save(self, path: str | Path) -> Path:
-        """Write the complete state to one HDF5 file; a run continued from it is bit-for-bit identical
-        to the unbroken run with the same thread count."""
-        import h5py
-
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with h5py.File(path, "w") as f:
-            f.attrs["format"] = CHECKPOINT_FORMAT
-            meta = {
-                "seed": self.seed,
-                "threads": self.threads,
-                "dt_user": self._dt_user,
-                "dt": self._dt,
-                "step_count": self.step_count,
-                "t_ref": self._t_ref,
-                "step_ref": self._step_ref,
-                "removed_count": self.removed_count,
-                "rigid": self._rigid,
-                "next_body": self._next_body,
-                "next_sphere": self._next_sphere,
-                "gravity": self.gravity.tolist(),
-                "dt_fraction": self.dt_fraction,
-                "sensor_every": self.sensor_every,
-                "max_impact_speed": self.max_impact_speed,
-                "skin": self._skin_user,
-                "overlap_tolerance": self.overlap_tolerance,
-                "domain": {
-                    "lo": self.domain.lo.tolist(),
-                    "hi": self.domain.hi.tolist(),
-                    "periodic": list(self.domain.periodic),
-                },
-                "materials": [m.to_dict() for m in self.materials],
-                "interactions": [[i, j, inter.to_dict()] for (i, j), inter in self._interactions.items()],
-                "rng": self._rng.bit_generator.state,
-                "planes": [
-                    {
-                        "name": p.name,
-                        "point": p.point.tolist(),
-                        "normal": p.normal.tolist(),
-                        "material": p.material.name,
-                        "reference_point": p.reference_point.tolist(),
-                    }
-                    for p in self.planes
-                ],
-            }
-            f.attrs["meta"] = json.dumps(meta)
-            for group, data in (("spheres", self._s), ("bodies", self._b), ("list", self._list)):
-                g = f.create_group(group)
-                for k, v in data.items():
-                    g.create_dataset(k, data=v)
-            g = f.create_group("state")
-            for name in (
-                "_flags",
-                "_bounds",
-                "_row_of_uid",
-                "_p_ht",
-                "_p_hr",
-                "_p_flag",
-                "_wall_acc",
-                "_wall_last",
-            ):
-                g.create_dataset(name, data=getattr(self, name))
-            g = f.create_group("templates")
-            for k, t in enumerate(self.templates):
-                tg = g.create_group(str(k))
-                tg.create_dataset("offsets", data=t.offsets)
-                tg.create_dataset("radii", data=t.radii)
-                tg.attrs["name"] = t.name
-            g = f.create_group("walls")
-            for w, wall in enumerate(self.walls):
-                wg = g.create_group(str(w))
-                wg.attrs["name"] = wall.name
-                wg.create_dataset("time", data=wall.history.time)
-                wg.create_dataset("force", data=wall.history.force)
-                wg.create_dataset("torque", data=wall.history.torque)
-            self._save_meshes(f)
-        return path
-
-    def _save_meshes(self, f: Any) -> None:
-        if not self.meshes:
-            return
-        g = f.create_group("meshes")
-        for k, mesh in enumerate(self.meshes):
-            mg = g.create_group(str(k))
-            meta = {}
-            for key, value in mesh.state_dict().items():
-                if isinstance(value, np.ndarray):
-                    mg.create_dataset(key, data=value)
-                else:
-                    meta[key] = value
-            meta["material"] = mesh.material.name
-            mg.attrs["meta"] = json.dumps(meta)
-        for key, value in self._mc.items():
-            g.create_dataset("slot_" + key, data=value)
-        g.create_dataset("cand_off", data=self._cand_off)
-        g.create_dataset("cand_tri", data=self._cand_tri)
-        if self._mesh_geom is not None:
-            for key, value in self._mesh_geom.items():
-                g.create_dataset("geom_" + key, data=value)
-
-    @classmethod
-    def load(
-        cls, path: str | Path, motions: dict[str, Any] | None = None, threads: int | None = None
-    ) -> Simulation:
-        """Restore a simulation saved by :meth:`save`.
-
-        Prescribed motions given as tables are restored; callables cannot be saved: pass them
-        again as ``motions={"mesh name": PrescribedMotion.from_callable(f)}`` (the loader names
-        any that are missing).
-        """
-        import h5py
-
-        path = Path(path)
-        if not path.exists():
-            raise InputError(field="path", value=str(path), allowed="the checkpoint file must exist")
-        with h5py.File(path, "r") as f:
-            if f.attrs.get("format") != CHECKPOINT_FORMAT:
-                raise InputError(
-                    field="format",
-                    value=f.attrs.get("format"),
-                    source=str(path),
-                    allowed=f"must be a {CHECKPOINT_FORMAT} checkpoint",
-                )
-            meta = json.loads(f.attrs["meta"])
-            dom = meta["domain"]
-            sim = cls(
-                Box(dom["lo"], dom["hi"], dom["periodic"]),
-                gravity=meta["gravity"],
-                seed=meta["seed"],
-                skin=meta["skin"],
-                dt_fraction=meta["dt_fraction"],
-                sensor_every=meta["sensor_every"],
-                max_impact_speed=meta["max_impact_speed"],
-                threads=threads if threads is not None else meta["threads"],
-                overlap_tolerance=meta["overlap_tolerance"],
-            )
-            sim.materials = [Material.from_dict(m) for m in meta["materials"]]
-            sim._interactions = {
-                (int(i), int(j)): Interaction.from_dict(d) for i, j, d in meta["interactions"]
-            }
-            sim._rng.bit_generator.state = meta["rng"]
-            for k in ("step_count", "removed_count", "next_body", "next_sphere"):
-                setattr(sim, k if k in ("step_count", "removed_count") else "_" + k, int(meta[k]))
-            sim._dt_user, sim._dt = meta["dt_user"], meta["dt"]
-            sim._t_ref, sim._step_ref, sim._rigid = (
-                float(meta["t_ref"]),
-                int(meta["step_ref"]),
-                bool(meta["rigid"]),
-            )
-            sim._s = {k: np.ascontiguousarray(f["spheres"][k][()]) for k in f["spheres"]}
-            sim._b = {k: np.ascontiguousarray(f["bodies"][k][()]) for k in f["bodies"]}
-            sim._list = {k: np.ascontiguousarray(f["list"][k][()]) for k in f["list"]}
-            for name in f["state"]:
-                setattr(sim, name, np.ascontiguousarray(f["state"][name][()]))
-            sim.templates = [
-                ClumpTemplate(
-                    f["templates"][str(k)]["offsets"][()],
-                    f["templates"][str(k)]["radii"][()],
-                    name=str(f["templates"][str(k)].attrs["name"]),
-                )
-                for k in range(len(f["templates"]))
-            ]
-            mats = {m.name: m for m in sim.materials}
-            for p in meta["planes"]:
-                sim.planes.append(
-                    Plane(p["point"], p["normal"], mats[p["material"]], p["name"], p["reference_point"])
-                )
-            sim._load_meshes(f, mats, motions or {}, path)
-            for w, wall in enumerate(sim.walls):
-                wg = f["walls"][str(w)]
-                if isinstance(wall, Plane):
-                    wall.history.record(wg["time"][()], wg["force"][()], wg["torque"][()])
-                wall.force = sim._wall_last[w, :3].copy()
-                wall.torque = sim._wall_last[w, 3:].copy()
-        if sim.threads != meta["threads"]:
-            sim._flags[K.F_FORCE_REBUILD] = 1  # new thread partition; results are no longer bit-identical
-        sim._invalidate_order()
-        return sim
-
-    def _load_meshes(self, f: Any, mats: dict[str, Material], motions: dict[str, Any], path: Path) -> None:
-        if "meshes" not in f:
-            return
-        from .mesh import MeshWall
-
-        g = f["meshes"]
-        k = 0
-        while str(k) in g:
-            mg = g[str(k)]
-            meta = json.loads(mg.attrs["meta"])
-            d = {key: mg[key][()] for key in mg}
-            d.update(meta)
-            name = meta["name"]
-            if meta.get("motion_kind") == "callable" and name not in motions:
-                raise InputError(
-                    field=f"motions[{name!r}]",
-                    value=None,
-                    source=str(path),
-                    allowed=f"mesh {name!r} moved on a Python callable, which cannot be saved: "
-                    f"re-attach it with Simulation.load(path, motions={{{name!r}: ...}})",
-                )
-            wall = MeshWall.from_state_dict(d, motion=motions.get(name), material=mats[meta["material"]])
-            self.meshes.append(wall)
-            k += 1
-        unknown = set(motions) - {m.name for m in self.meshes}
-        if unknown:
-            raise InputError(
-                field="motions",
-                value=sorted(unknown),
-                source=str(path),
-                allowed=f"names must be meshes of the checkpoint: {[m.name for m in self.meshes]}",
-            )
-        self._mc = {key[5:]: np.ascontiguousarray(g[key][()]) for key in g if key.startswith("slot_")}
-        self._cand_off = np.ascontiguousarray(g["cand_off"][()])
-        self._cand_tri = np.ascontiguousarray(g["cand_tri"][()])
-        if "geom_tris_body" in g:
-            self._mesh_geom = {
-                key[5:]: np.ascontiguousarray(g[key][()]) for key in g if key.startswith("geom_")
-            }
+    save = checkpoint.save
+    load = classmethod(checkpoint.load)
 
     def __repr__(self) -> str:
         return (
