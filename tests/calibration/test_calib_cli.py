@@ -128,18 +128,19 @@ def test_particle_density_loop_converges_on_a_standin(monkeypatch: pytest.Monkey
     """Loop logic on a stand-in bed: solid fraction 0.60, slightly rising with density, 0.3 % scatter."""
     import numpy as np
 
-    import wheelloader.calibration.virtual_tests as vt
+    import wheelloader.calibration.bulk_density as vt
 
     rng = np.random.default_rng(4)
     calls = []
 
-    def standin(material, interaction, **kwargs):
+    def standin(lab, spec, **kwargs):
+        material = lab.material
         phi = 0.60 + 0.002 * (material.density - 3000.0) / 1000.0 + 0.0018 * rng.standard_normal()
         calls.append(material.density)
         return vt.BulkDensityResult(phi * material.density, phi, material.density, 500, 0.26, 0.2,
                                     (0, 0, 0), (1, 1, 1), 0.0, 0.5, True, 0)
 
-    monkeypatch.setattr(vt, "bulk_density_test", standin)
+    monkeypatch.setattr(vt, "measure_bulk_density", standin)
     cfg = load_bulk_material(ORE)
     calibrated, history = vt.calibrate_particle_density(cfg, 1850.0, progress=False)
     assert abs(history[-1].bulk_density_kg_m3 - 1850.0) <= 18.5 and len(history) <= 4

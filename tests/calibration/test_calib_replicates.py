@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from wheelloader.calibration.material import load_bulk_material
-from wheelloader.calibration.virtual_tests import ReposeTestResult, _average_replicates, replicate_seeds
+from wheelloader.calibration.repose_result import ReposeTestResult, average_replicates, replicate_seeds
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -22,14 +22,21 @@ def fake(angle: float, seed: int, runtime: float) -> ReposeTestResult:
 
 
 def test_mean_and_standard_error_of_replicates() -> None:
-    res = _average_replicates([fake(20.0, 0, 1.0), fake(22.0, 1, 2.0), fake(27.0, 2, 3.0)])
+    res = average_replicates([fake(20.0, 0, 1.0), fake(22.0, 1, 2.0), fake(27.0, 2, 3.0)])
     # mean 23; sample variance ((-3)^2 + (-1)^2 + 4^2) / 2 = 13; standard error sqrt(13 / 3)
     assert res.angle_deg == pytest.approx(23.0)
     assert res.angle_sem_deg == pytest.approx(math.sqrt(13.0 / 3.0))
     assert res.replicate_angles_deg == [20.0, 22.0, 27.0] and res.seeds == [0, 1, 2]
     assert res.runtime_s == pytest.approx(6.0) and res.particles == 300 and res.steps == 3000
-    one = _average_replicates([fake(20.0, 5, 1.0)])
+    one = average_replicates([fake(20.0, 5, 1.0)])
     assert one.angle_deg == 20.0 and math.isnan(one.angle_sem_deg)
+
+
+def test_averaging_leaves_the_single_runs_as_they_are() -> None:
+    runs = [fake(20.0, 0, 1.0), fake(26.0, 1, 2.0)]
+    res = average_replicates(runs)
+    assert res.angle_deg == pytest.approx(23.0) and res is not runs[0]
+    assert runs[0].angle_deg == 20.0 and runs[0].replicate_angles_deg == [] and runs[0].particles == 100
 
 
 def test_replicate_seed_sets_are_disjoint_and_one_replicate_keeps_the_seed() -> None:
