@@ -150,7 +150,7 @@ def repose(
         cfg, seed=seed, count=count, method=method, vtk_dir=vtk, progress=progress and not json_out
     )
     if json_out:
-        print_json(res.as_dict())
+        print_json(res.to_dict())
         return
     print_table(
         f"repose test: {cfg.name}",
@@ -179,7 +179,7 @@ def density(
     cfg = load_bulk_material(material)
     res = run_bulk_density_from_config(cfg, seed=seed, progress=progress and not json_out)
     if json_out:
-        print_json(res.as_dict())
+        print_json(res.to_dict())
         return
     print_table(
         f"bulk density: {cfg.name}",
