@@ -6,6 +6,7 @@ truth is known exactly; the DEM-based twin experiment is in test_calib_dem.py.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from pathlib import Path
 
@@ -131,3 +132,27 @@ def test_bp_fast_forward_pass_equals_sklearn_predict() -> None:
     u = (x - LO) / (HI - LO)
     ref = net.y_mean + net.y_std * net.models[0].predict(u)
     np.testing.assert_allclose(net.predict(x), ref, rtol=1e-12)
+
+
+def test_calibrators_are_estimators_giving_what_calibrate_gives(tmp_path: Path) -> None:
+    """fit(targets) returns the calibrator; the results are the attributes ending in _; the same
+    seed and store give calibrate() the same parameters; a second fit gives a new result."""
+    from wheelloader.calibration.calibrate import BayesCalibrator, GridCalibrator
+
+    grid = GridCalibrator(standins.repose_standin, levels=3, store=tmp_path / "g", progress=False)
+    assert grid.fit({"repose_angle_deg": 38.0}) is grid
+    axes = [np.linspace(a, b, 3) for a, b in zip(LO, HI, strict=True)]
+    pts = np.array(list(itertools.product(*axes)))
+    brute = pts[np.argmin(np.abs(standin_angle(pts) - 38.0))]
+    np.testing.assert_allclose([grid.params_[f] for f in FACTORS], brute)
+    assert grid.dem_runs_ == 27 and len(grid.history_) == 27 and grid.result_.params == grid.params_
+    first = grid.result_
+    grid.fit({"repose_angle_deg": 42.0})
+    assert grid.result_ is not first and first.targets[0].value == 38.0
+    bayes = BayesCalibrator(standins.repose_standin, budget=12, n_initial=6, seed=1, store=tmp_path / "b",
+                            progress=False).fit({"repose_angle_deg": 40.0})
+    same = calibrate(standins.repose_standin, {"repose_angle_deg": 40.0}, method="bayes", budget=12,
+                     n_initial=6, seed=1, store=tmp_path / "c", progress=False)
+    assert bayes.params_ == same.params and bayes.consistent_set_.shape == same.consistent.shape
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        same.params = {}  # type: ignore[misc]

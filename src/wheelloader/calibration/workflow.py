@@ -141,7 +141,7 @@ def calibrate_bulk_material(
         "target_bulk_density_kg_m3": bulk_density,
         "bulk_density_kg_m3": density_history[-1]["bulk_density_kg_m3"] if density_history else None,
         "density_iterations": density_history,
-        "consistent_set": result.as_dict()["consistent_set"],
+        "consistent_set": result.to_dict()["consistent_set"],
         "surrogate_error": result.surrogate_error,
         "note": result.note,
         "wall_s": time.perf_counter() - start,
