@@ -50,6 +50,7 @@ import numpy as np
 from scipy.stats import theilslopes
 
 from ..errors import InputError
+from ..results import Result
 
 __all__ = [
     "ReposeAngleMeasurement",
@@ -62,7 +63,7 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class ReposeAngleMeasurement:
+class ReposeAngleMeasurement(Result):
     """Angle of repose of one pile.
 
     ``angle_deg`` mean over sectors [deg]; ``spread_deg`` standard deviation over
@@ -79,16 +80,6 @@ class ReposeAngleMeasurement:
     center_m: tuple[float, float]
     surface_points: int
 
-    def as_dict(self) -> dict:
-        """JSON-able summary (angles in degrees, lengths in m)."""
-        return {
-            "angle_deg": self.angle_deg,
-            "spread_deg": self.spread_deg,
-            "sector_angles_deg": [float(a) for a in self.sector_angles_deg],
-            "height_m": self.height_m,
-            "center_m": list(self.center_m),
-            "surface_points": self.surface_points,
-        }
 
 
 def _flank_band_and_bin_width(pts, radii, bin_width, lower_fraction, upper_fraction) -> float:
@@ -234,7 +225,7 @@ def measure_repose_angle(
 
 # ----------------------------------------------------------------------------- ridge (slice) geometry
 @dataclass(frozen=True)
-class RidgeAngleMeasurement:
+class RidgeAngleMeasurement(Result):
     """Angle of repose of a long ridge heap in a periodic slice (ridge axis along y).
 
     ``angle_deg`` mean over all (y-segment, flank) fits [deg]; ``spread_deg`` their sample
@@ -267,21 +258,6 @@ class RidgeAngleMeasurement:
         """Number of (segment, flank) fits that gave an angle."""
         return int(np.count_nonzero(np.isfinite(self.flank_angles_deg)))
 
-    def as_dict(self) -> dict:
-        """JSON-able summary (angles in degrees, lengths in m)."""
-        return {
-            "angle_deg": self.angle_deg,
-            "spread_deg": self.spread_deg,
-            "sem_deg": self.sem_deg,
-            "flank_angles_deg": [[float(a) for a in row] for row in self.flank_angles_deg],
-            "left_deg": self.left_deg,
-            "right_deg": self.right_deg,
-            "height_m": self.height_m,
-            "axis_x_m": self.axis_x_m,
-            "surface_points": self.surface_points,
-            "fixed_base_angle_deg": self.fixed_base_angle_deg,
-            "cross_section_m2": self.cross_section_m2,
-        }
 
 
 def probe_surface(

@@ -21,19 +21,49 @@ from __future__ import annotations
 
 import importlib.resources
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
+from ..results import Result
 from .calibrate import calibrate
 from .material import BulkMaterial, load_bulk_material
-from .virtual_tests import repose_simulation
+from .repose import repose_simulation
 from .workflow import write_calibration_outputs
 
-__all__ = ["demo_stage", "bundled_ore"]
+__all__ = ["demo_stage", "bundled_ore", "CalibrationDemoResult"]
 
 TRUTH = {"restitution": 0.5, "static_friction": 0.6, "rolling_friction": 0.15}
 #: particles poured in the full demo's slice test, and its seed-to-seed scatter at TRUTH [deg]
 SLICE_COUNT = 1500
 SLICE_SCATTER_DEG = 0.61
+
+
+@dataclass(frozen=True)
+class CalibrationDemoResult(Result):
+    """What the calibration demo found: the ``material`` name, ``particles_per_test`` and the
+    ``repose_test`` method, the known ``seed_scatter_deg`` [deg] (None in the quick run), the
+    ``true_parameters`` of the twin experiment and its ``target_repose_angle_deg`` [deg], the
+    ``calibrated_parameters`` and their simulated ``repose_angle_deg`` [deg] against
+    ``tolerance_deg`` [deg], ``converged``, ``dem_runs`` (the target's run included),
+    ``truth_in_consistent_set``, ``consistent_ranges`` per factor, the calibrator's ``note``,
+    ``wall_s`` [s] and the written ``files``."""
+
+    material: str
+    particles_per_test: int
+    repose_test: str
+    seed_scatter_deg: float | None
+    true_parameters: dict[str, float]
+    target_repose_angle_deg: float
+    calibrated_parameters: dict[str, float]
+    repose_angle_deg: float | None
+    tolerance_deg: float
+    converged: bool
+    dem_runs: int
+    truth_in_consistent_set: bool
+    consistent_ranges: dict[str, list[float]]
+    note: str
+    wall_s: float
+    files: dict[str, str]
 
 
 def bundled_ore() -> BulkMaterial:
@@ -43,9 +73,9 @@ def bundled_ore() -> BulkMaterial:
         return load_bulk_material(p)
 
 
-def demo_stage(out_dir: Path, quick: bool = False) -> dict:
-    """Run the calibration demo, write its files under ``out_dir/calibration`` and return a
-    JSON-able summary (SI units; angles in degrees)."""
+def demo_stage(out_dir: Path, quick: bool = False) -> CalibrationDemoResult:
+    """Run the calibration demo, write its files under ``out_dir/calibration`` and return what
+    it found (SI units; angles in degrees; ``to_dict()`` for the report)."""
     start = time.perf_counter()
     out = Path(out_dir) / "calibration"
     cfg = bundled_ore()
@@ -76,21 +106,21 @@ def demo_stage(out_dir: Path, quick: bool = False) -> dict:
         progress=False,
     )
     files = write_calibration_outputs(cfg, result, out, truth=TRUTH)
-    return {
-        "material": cfg.name,
-        "particles_per_test": count,
-        "repose_test": method,
-        "seed_scatter_deg": scatter,
-        "true_parameters": dict(TRUTH),
-        "target_repose_angle_deg": float(measured),
-        "calibrated_parameters": dict(result.params),
-        "repose_angle_deg": result.simulated.get("repose_angle_deg"),
-        "tolerance_deg": tolerance,
-        "converged": result.converged,
-        "dem_runs": result.dem_runs + 1,
-        "truth_in_consistent_set": result.contains(TRUTH),
-        "consistent_ranges": {k: list(v) for k, v in result.consistent_ranges.items()},
-        "note": result.note,
-        "wall_s": time.perf_counter() - start,
-        "files": files,
-    }
+    return CalibrationDemoResult(
+        material=cfg.name,
+        particles_per_test=count,
+        repose_test=method,
+        seed_scatter_deg=scatter,
+        true_parameters=dict(TRUTH),
+        target_repose_angle_deg=float(measured),
+        calibrated_parameters=dict(result.params),
+        repose_angle_deg=result.simulated.get("repose_angle_deg"),
+        tolerance_deg=tolerance,
+        converged=result.converged,
+        dem_runs=result.dem_runs + 1,
+        truth_in_consistent_set=result.contains(TRUTH),
+        consistent_ranges={k: list(v) for k, v in result.consistent_ranges.items()},
+        note=result.note,
+        wall_s=time.perf_counter() - start,
+        files=files,
+    )

@@ -22,11 +22,13 @@ import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from scipy import stats
 
 from ..errors import InputError
+from ..results import Result, to_jsonable
 
 __all__ = [
     "Factor",
@@ -259,8 +261,8 @@ def screening_design(
     return Design(names, coded, values, levels, kind, resolution)
 
 
-@dataclass
-class ScreeningResult:
+@dataclass(frozen=True)
+class ScreeningResult(Result):
     """Effects on a response (e.g. the repose angle [deg]) from a screening design.
 
     ``main_effects[f]`` = mean response at the high level minus at the low level;
@@ -283,8 +285,10 @@ class ScreeningResult:
     design: Design = field(repr=False)
     response: np.ndarray = field(repr=False)
 
-    def as_dict(self) -> dict:
-        return {
+    def to_dict(self) -> dict[str, Any]:
+        """Effects, margin, active factors, curvature, ranking and conclusion as a plain dict
+        (the response's unit; interactions keyed ``"a*b"``)."""
+        return to_jsonable({
             "main_effects": dict(self.main_effects),
             "interactions": {f"{a}*{b}": v for (a, b), v in self.interactions.items()},
             "margin_of_error": self.margin_of_error,
@@ -293,7 +297,7 @@ class ScreeningResult:
             "ranking": list(self.ranking),
             "friction_dominates": self.friction_dominates,
             "conclusion": self.conclusion,
-        }
+        })
 
 
 def _lenth_margin(effects: np.ndarray, alpha: float = 0.05) -> float:

@@ -49,6 +49,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import InputError
+from ..results import Result
 
 __all__ = [
     "ENGINE_VERSION",
@@ -281,9 +282,12 @@ def _pool_worker_init(threads: int) -> None:
     _limit_threads(threads)
 
 
-@dataclass
-class SweepReport:
-    """What a sweep did. Counts of jobs; ``failed`` lists the keys that failed twice."""
+@dataclass(frozen=True)
+class SweepReport(Result):
+    """What a sweep did. Counts of jobs; ``failed`` lists the keys that failed twice; ``wall_s`` [s].
+    ``to_dict()`` leaves the store out."""
+
+    _dict_exclude = ("store",)
 
     total: int
     skipped: int
@@ -300,11 +304,6 @@ class SweepReport:
         """The store's result table (pandas DataFrame)."""
         return self.store.table()
 
-    def as_dict(self) -> dict:
-        return {"total": self.total, "skipped": self.skipped, "executed": self.executed,
-                "succeeded": self.succeeded, "retried": self.retried, "failed": list(self.failed),
-                "wall_s": self.wall_s, "workers": self.workers,
-                "threads_per_worker": self.threads_per_worker}
 
 
 class _Progress:

@@ -204,4 +204,4 @@ def screen_material(
     table = store.table()
     table.to_csv(out_dir / "screening_runs.csv", index=False)
     files["runs_csv"] = str(out_dir / "screening_runs.csv")
-    return {**result.as_dict(), "runs": len(design), "sweep": report.as_dict(), "files": files}
+    return {**result.to_dict(), "runs": len(design), "sweep": report.to_dict(), "files": files}
