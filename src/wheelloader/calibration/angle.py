@@ -183,31 +183,16 @@ def measure_repose_angle(
     if height <= 0:
         raise InputError(field="points", value="flat cloud", allowed="a pile with positive height")
     toe = 2.0 * bin_width if toe_height is None else float(toe_height)
-    flank = (h > max(lower_fraction * height, toe)) & (h < upper_fraction * height)
     angles = np.full(int(n_sectors), np.nan)
     used = 0
     lo_h = max(lower_fraction * height, toe)
     hi_h = upper_fraction * height
     for s in range(int(n_sectors)):
-        sel = flank & (sector == s)
-        if np.count_nonzero(sel) < min_points or np.ptp(r[sel]) <= 0:
-            continue
-        slope, intercept = theilslopes(h[sel], r[sel])[:2]
-        # Selecting by height truncates the scatter of the dependent variable and flattens the
-        # fitted slope; so the first fit only locates the flank, which is then re-selected by
-        # radius (the independent variable, no truncation bias) and fitted again.
-        for _ in range(2):
-            if slope >= 0:
-                break
-            r_top = (intercept - hi_h) / -slope
-            r_toe = (intercept - lo_h) / -slope
-            by_r = (sector == s) & (r > r_top) & (r < r_toe)
-            if np.count_nonzero(by_r) < min_points or np.ptp(r[by_r]) <= 0:
-                break
-            sel = by_r
-            slope, intercept = theilslopes(h[sel], r[sel])[:2]
-        angles[s] = math.degrees(math.atan(max(-slope, 0.0)))
-        used += int(np.count_nonzero(sel))
+        in_sector = sector == s
+        angle, n_used = _theil_sen_flank(r[in_sector], h[in_sector], lo_h, hi_h, min_points)
+        if angle is not None:
+            angles[s] = angle
+            used += n_used
     valid = angles[np.isfinite(angles)]
     if valid.size == 0:
         raise InputError(field="points", value=f"{pts.shape[0]} points",
@@ -333,6 +318,70 @@ def _theil_sen_flank(dist: np.ndarray, h: np.ndarray, lo_h: float, hi_h: float, 
     return math.degrees(math.atan(max(-slope, 0.0))), int(np.count_nonzero(sel))
 
 
+def _ridge_surface(pts, radii, bin_width, period_y, n_segments, axis, base, surface):
+    """Free-surface points of a ridge: (distance x - axis [m], height above the base [m],
+    y-segment index), by the probe sphere or the column tops (:func:`measure_ridge_angle`)."""
+    y_lo, y_hi = period_y
+    period = y_hi - y_lo
+    y = y_lo + np.mod(pts[:, 1] - y_lo, period)
+    if surface == "probe":
+        rad = (
+            np.full(pts.shape[0], 0.5 * bin_width)
+            if radii is None
+            else np.broadcast_to(np.asarray(radii, dtype=float), (pts.shape[0],)).copy()
+        )
+        r_probe = float(rad.mean())
+        sx, sy, sh = probe_surface(
+            pts, rad, probe_radius=r_probe, spacing=0.25 * bin_width, period_y=(y_lo, y_hi),
+            x_range=(float(pts[:, 0].min()), float(pts[:, 0].max())),
+        )
+        # the probe centre rides r_probe above the surface, the sphere centres one radius below:
+        # shift so a sphere centre and the surface above it differ by no more than on the flat
+        xs, hs = sx - axis, sh - r_probe - rad.mean() - base
+        seg = np.minimum(((sy - y_lo) / period * n_segments).astype(np.int64), n_segments - 1)
+    else:
+        h = pts[:, 2] - base
+        n_cols_y = max(int(round(period / bin_width)), 1)  # columns tile the period exactly
+        iy = np.minimum(((y - y_lo) / period * n_cols_y).astype(np.int64), n_cols_y - 1)
+        ix = np.floor((pts[:, 0] - axis) / bin_width).astype(np.int64)
+        ix -= ix.min()
+        cell = ix * n_cols_y + iy
+        order = np.lexsort((-h, cell))
+        first = np.ones(order.size, dtype=bool)
+        first[1:] = cell[order][1:] != cell[order][:-1]
+        top = order[first]
+        xs, hs = pts[top, 0] - axis, h[top]
+        seg = np.minimum(iy[top] * n_segments // n_cols_y, n_segments - 1)
+    return xs, hs, seg
+
+
+def _fixed_base_section(xs, hs, b, bin_width, radii) -> tuple[float, float]:
+    """Cross-section A [m^2] of the y-averaged sphere-top profile over the base [-b, b] and the
+    fixed-base angle atan(A / b^2) [deg] (:func:`measure_ridge_angle`)."""
+    strip = 0.25 * bin_width
+    edges = np.arange(-b, b + 0.5 * strip, strip)
+    which = np.digitize(xs, edges) - 1
+    inside = (which >= 0) & (which < edges.size - 1)
+    # the material's surface is the sphere tops, one mean radius above the centre-level heights
+    r_top = 0.5 * bin_width if radii is None else float(np.mean(radii))
+    tops = np.clip(hs[inside] + r_top, 0.0, None)
+    sums = np.bincount(which[inside], weights=tops, minlength=edges.size - 1)
+    counts = np.bincount(which[inside], minlength=edges.size - 1)
+    # a strip with no surface point (nothing on the base there) holds no material
+    mean_h = np.divide(sums, counts, out=np.zeros_like(sums), where=counts > 0)
+    area = float(np.sum(mean_h * np.diff(edges)))
+    fixed_angle = math.degrees(math.atan(area / b**2))
+    return area, fixed_angle
+
+
+def _check_ridge_options(base_half_width: float | None, surface: str) -> None:
+    """InputError unless the fixed base half-width [m] is None or > 0 and ``surface`` is known."""
+    if base_half_width is not None and not (math.isfinite(base_half_width) and base_half_width > 0):
+        raise InputError(field="base_half_width", value=base_half_width, allowed="must be > 0 m")
+    if surface not in ("probe", "columns"):
+        raise InputError(field="surface", value=surface, allowed="'probe' or 'columns'")
+
+
 def measure_ridge_angle(
     points: np.ndarray,
     radii: np.ndarray | float | None = None,
@@ -390,45 +439,14 @@ def measure_ridge_angle(
     bin_width = _flank_band_and_bin_width(pts, radii, bin_width, lower_fraction, upper_fraction)
     if not (bin_width > 0 and math.isfinite(bin_width)):
         raise InputError(field="bin_width", value=bin_width, allowed="must be > 0 m")
-    if base_half_width is not None and not (math.isfinite(base_half_width) and base_half_width > 0):
-        raise InputError(field="base_half_width", value=base_half_width, allowed="must be > 0 m")
-    if surface not in ("probe", "columns"):
-        raise InputError(field="surface", value=surface, allowed="'probe' or 'columns'")
+    _check_ridge_options(base_half_width, surface)
     period = y_hi - y_lo
     if period < n_segments * bin_width:
         raise InputError(field="n_segments", value=n_segments,
                          allowed=f"at most period / bin_width = {period / bin_width:.3g} segments")
     axis = float(pts[:, 0].mean()) if axis_x is None else float(axis_x)
     base = float(pts[:, 2].min()) if floor_z is None else float(floor_z)
-    y = y_lo + np.mod(pts[:, 1] - y_lo, period)
-    if surface == "probe":
-        rad = (
-            np.full(pts.shape[0], 0.5 * bin_width)
-            if radii is None
-            else np.broadcast_to(np.asarray(radii, dtype=float), (pts.shape[0],)).copy()
-        )
-        r_probe = float(rad.mean())
-        sx, sy, sh = probe_surface(
-            pts, rad, probe_radius=r_probe, spacing=0.25 * bin_width, period_y=(y_lo, y_hi),
-            x_range=(float(pts[:, 0].min()), float(pts[:, 0].max())),
-        )
-        # the probe centre rides r_probe above the surface, the sphere centres one radius below:
-        # shift so a sphere centre and the surface above it differ by no more than on the flat
-        xs, hs = sx - axis, sh - r_probe - rad.mean() - base
-        seg = np.minimum(((sy - y_lo) / period * int(n_segments)).astype(np.int64), int(n_segments) - 1)
-    else:
-        h = pts[:, 2] - base
-        n_cols_y = max(int(round(period / bin_width)), 1)  # columns tile the period exactly
-        iy = np.minimum(((y - y_lo) / period * n_cols_y).astype(np.int64), n_cols_y - 1)
-        ix = np.floor((pts[:, 0] - axis) / bin_width).astype(np.int64)
-        ix -= ix.min()
-        cell = ix * n_cols_y + iy
-        order = np.lexsort((-h, cell))
-        first = np.ones(order.size, dtype=bool)
-        first[1:] = cell[order][1:] != cell[order][:-1]
-        top = order[first]
-        xs, hs = pts[top, 0] - axis, h[top]
-        seg = np.minimum(iy[top] * int(n_segments) // n_cols_y, int(n_segments) - 1)
+    xs, hs, seg = _ridge_surface(pts, radii, bin_width, (y_lo, y_hi), int(n_segments), axis, base, surface)
     seg_tops = [hs[seg == s].max() for s in range(int(n_segments)) if np.any(seg == s)]
     height = float(np.median(seg_tops))
     if height <= 0:
@@ -454,20 +472,7 @@ def measure_ridge_angle(
     side_mean = [float(np.nanmean(row)) if np.any(np.isfinite(row)) else math.nan for row in angles]
     area = fixed_angle = math.nan
     if base_half_width is not None:
-        b = float(base_half_width)
-        strip = 0.25 * bin_width
-        edges = np.arange(-b, b + 0.5 * strip, strip)
-        which = np.digitize(xs, edges) - 1
-        inside = (which >= 0) & (which < edges.size - 1)
-        # the material's surface is the sphere tops, one mean radius above the centre-level heights
-        r_top = 0.5 * bin_width if radii is None else float(np.mean(radii))
-        tops = np.clip(hs[inside] + r_top, 0.0, None)
-        sums = np.bincount(which[inside], weights=tops, minlength=edges.size - 1)
-        counts = np.bincount(which[inside], minlength=edges.size - 1)
-        # a strip with no surface point (nothing on the base there) holds no material
-        mean_h = np.divide(sums, counts, out=np.zeros_like(sums), where=counts > 0)
-        area = float(np.sum(mean_h * np.diff(edges)))
-        fixed_angle = math.degrees(math.atan(area / b**2))
+        area, fixed_angle = _fixed_base_section(xs, hs, float(base_half_width), bin_width, radii)
     return RidgeAngleMeasurement(
         angle_deg=float(valid.mean()) if valid.size else math.nan,
         spread_deg=spread,

@@ -28,6 +28,7 @@ from typing import Any, Literal
 from pydantic import Field, model_validator
 
 from ..config import ConfigModel, dump_yaml, load_yaml, quantity, validate_mapping
+from ..constants import STEEL_DENSITY, STEEL_POISSON_RATIO, STEEL_SHEAR_MODULUS
 from ..errors import InputError
 
 __all__ = [
@@ -79,13 +80,28 @@ class ContactCoefficients(ConfigModel):
     rolling_friction: float = quantity(0.1, unit="1", ge=0, le=1, description="rolling friction coefficient")
     rolling_model: Literal["edem_standard", "cdt", "epsd"] = "edem_standard"
 
+    def dem_interaction(self, rolling_model: str) -> Any:
+        """These coefficients as a ``dem.Interaction`` with ``rolling_model``."""
+        from .. import dem
+
+        return dem.Interaction(
+            restitution=self.restitution,
+            static_friction=self.static_friction,
+            rolling_friction=self.rolling_friction,
+            rolling_model=rolling_model,
+        )
+
 
 class WallSpec(SolidProperties, ContactCoefficients):
     """Wall (steel plate, cylinder, container) material and particle-wall coefficients."""
 
-    density_kg_m3: float = quantity(7850.0, unit="kg/m^3", gt=0, le=25000, description="wall density")
-    poisson_ratio: float = quantity(0.3, unit="1", gt=-1, lt=0.5, description="wall Poisson's ratio")
-    shear_modulus_pa: float = quantity(7e10, unit="Pa", gt=0, le=1e12, description="wall shear modulus")
+    density_kg_m3: float = quantity(STEEL_DENSITY, unit="kg/m^3", gt=0, le=25000, description="wall density")
+    poisson_ratio: float = quantity(
+        STEEL_POISSON_RATIO, unit="1", gt=-1, lt=0.5, description="wall Poisson's ratio"
+    )
+    shear_modulus_pa: float = quantity(
+        STEEL_SHEAR_MODULUS, unit="Pa", gt=0, le=1e12, description="wall shear modulus"
+    )
     static_friction: float = quantity(0.5, unit="1", ge=0, le=2, description="particle-wall static friction")
     rolling_friction: float = quantity(
         0.05, unit="1", ge=0, le=1, description="particle-wall rolling friction"
@@ -234,22 +250,13 @@ class BulkMaterial(ConfigModel):
             shear_modulus=m.shear_modulus_pa,
         )
         i = self.interaction
-        pp = dem.Interaction(
-            restitution=i.restitution,
-            static_friction=i.static_friction,
-            rolling_friction=i.rolling_friction,
-            rolling_model=i.rolling_model,
-        )
+        pp = i.dem_interaction(i.rolling_model)
         w = self.wall
         steel = dem.Material(
             "wall", density=w.density_kg_m3, poisson_ratio=w.poisson_ratio, shear_modulus=w.shear_modulus_pa
         )
-        pw = dem.Interaction(
-            restitution=w.restitution,
-            static_friction=w.static_friction,
-            rolling_friction=w.rolling_friction,
-            rolling_model=i.rolling_model,
-        )
+        # the walls take the particles' rolling model: one convention per material file
+        pw = w.dem_interaction(i.rolling_model)
         p = self.particle
         template = (
             dem.ClumpTemplate.triple_sphere(radius=p.sphere_radius_m, spacing=p.spacing)

@@ -33,6 +33,14 @@ def _level_means(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return levels, np.array([y[x == v].mean() for v in levels])
 
 
+def _save(fig, path: Path) -> Path:
+    """Lay out, write (PNG, 120 dpi) and close ``fig``; returns ``path``."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def main_effects_plot(
     result: ScreeningResult, path: str | Path, *, ylabel: str = "repose angle [deg]"
 ) -> Path:
@@ -51,10 +59,7 @@ def main_effects_plot(
         ax.ticklabel_format(axis="x", style="sci", scilimits=(-2, 3))
     axes[0][0].set_ylabel(ylabel)
     fig.suptitle("Main effects", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def interaction_plot(
@@ -89,10 +94,7 @@ def interaction_plot(
     ]
     fig.legend(handles, ["second factor low", "second factor high"], loc="lower left", fontsize=8)
     fig.suptitle("Two-factor interactions (first factor on x, lines: second factor low/high)", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def calibration_history_plot(
@@ -128,10 +130,7 @@ def calibration_history_plot(
     ax.set_ylabel("repose angle [deg]")
     ax.set_title(title)
     ax.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def consistent_set_plot(
@@ -162,7 +161,4 @@ def consistent_set_plot(
         ax.set_ylabel(names[j])
     axes[0][0].legend(fontsize=7)
     fig.suptitle("Parameter sets consistent with the target(s)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)

@@ -30,6 +30,8 @@ __all__ = [
     "REPOSE_METHODS",
     "SLICE_METHODS",
     "repose_test",
+    "check_repose_method",
+    "check_repose_spec",
     "repose_angle_test",
     "run_repose_from_config",
     "repose_simulation",
@@ -55,6 +57,12 @@ _GEOMETRIES = {
     "slice_pedestal_drain": slice_test,
     "slice_pedestal_pour": slice_test,
 }
+
+
+def check_repose_method(method: str | None) -> None:
+    """InputError unless ``method`` is None (the file's) or one of :data:`REPOSE_METHODS`."""
+    if method is not None and method not in REPOSE_METHODS:
+        raise InputError(field="--method", value=method, allowed=f"one of {', '.join(REPOSE_METHODS)}")
 
 
 def check_repose_spec(spec: ReposeTestSpec) -> None:

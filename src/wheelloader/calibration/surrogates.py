@@ -42,6 +42,19 @@ def _as_2d(x: np.ndarray | Sequence, k: int | None = None) -> np.ndarray:
     return a
 
 
+def _training_data(x, y, n_min: int, k: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Inputs (n, k) and outputs (n,) as float arrays; InputError unless n >= ``n_min`` of each."""
+    x = _as_2d(x, k)
+    y = np.asarray(y, dtype=float).ravel()
+    if y.shape[0] != x.shape[0] or x.shape[0] < n_min:
+        raise InputError(
+            field="training data",
+            value=f"{x.shape[0]} inputs, {y.shape[0]} outputs",
+            allowed=f"the same number (>= {n_min}) of inputs and outputs",
+        )
+    return x, y
+
+
 def sobol_points(lo: np.ndarray, hi: np.ndarray, n: int, seed: int = 0) -> np.ndarray:
     """``n`` scrambled Sobol points in the box [lo, hi] (n rounded up to a power of two)."""
     from scipy.stats import qmc
@@ -105,14 +118,7 @@ class BPNetwork(_Scaled):
         from sklearn.exceptions import ConvergenceWarning
         from sklearn.neural_network import MLPRegressor
 
-        x = _as_2d(x)
-        y = np.asarray(y, dtype=float).ravel()
-        if y.shape[0] != x.shape[0] or x.shape[0] < 4:
-            raise InputError(
-                field="training data",
-                value=f"{x.shape[0]} inputs, {y.shape[0]} outputs",
-                allowed="the same number (>= 4) of inputs and outputs",
-            )
+        x, y = _training_data(x, y, 4)
         self._set_scaling(x, y, lo, hi)
         u, v = self._u(x), (y - self.y_mean) / self.y_std
         self.models = []
@@ -255,14 +261,7 @@ class GPSurrogate(_Scaled):
         from sklearn.gaussian_process import GaussianProcessRegressor
         from sklearn.gaussian_process.kernels import ConstantKernel, Matern, WhiteKernel
 
-        x = _as_2d(x, self.lo.size)
-        y = np.asarray(y, dtype=float).ravel()
-        if y.shape[0] != x.shape[0] or x.shape[0] < 2:
-            raise InputError(
-                field="training data",
-                value=f"{x.shape[0]} inputs, {y.shape[0]} outputs",
-                allowed="the same number (>= 2) of inputs and outputs",
-            )
+        x, y = _training_data(x, y, 2, self.lo.size)
         self._set_scaling(x, y, self.lo, self.hi)
         k = self.lo.size
         noise_lo, noise_hi, noise0 = 1e-6, 5e-1, 1e-3

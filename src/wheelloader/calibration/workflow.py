@@ -17,7 +17,12 @@ import numpy as np
 from .calibrate import CalibrationResult, calibrate
 from .material import BulkMaterial, CalibrationRecord, save_bulk_material
 
-__all__ = ["calibrate_bulk_material", "screen_material", "write_calibration_outputs"]
+__all__ = [
+    "calibrate_bulk_material",
+    "check_calibration_request",
+    "screen_material",
+    "write_calibration_outputs",
+]
 
 
 def write_calibration_outputs(
@@ -67,6 +72,32 @@ def write_calibration_outputs(
     return files
 
 
+def check_calibration_request(
+    method: str,
+    repose_angle: float,
+    tolerance: float,
+    bulk_density: float | None = None,
+    pedestal_angle: float | None = None,
+    count: int | None = None,
+) -> None:
+    """InputError naming the field unless the calibration can start: ``method`` grid | bp | bayes,
+    the measured angles [deg] in (0, 90) and ``tolerance`` [deg] > 0, ``bulk_density`` [kg/m^3] in
+    (0, 25000), ``count`` >= 50 particles. Cheap: call it before any DEM run."""
+    from ..errors import InputError
+    from .calibrate import METHODS
+    from .targets import make_targets
+
+    if method not in METHODS:
+        raise InputError(field="--method", value=method, allowed=f"one of {', '.join(METHODS)}")
+    make_targets({"repose_angle_deg": repose_angle}, {"repose_angle_deg": tolerance})
+    if bulk_density is not None:
+        make_targets({"bulk_density_kg_m3": bulk_density})
+    if pedestal_angle is not None:
+        make_targets({"pedestal_angle_deg": pedestal_angle})
+    if count is not None and count < 50:
+        raise InputError(field="--count", value=count, allowed=">= 50 particles")
+
+
 def calibrate_bulk_material(
     cfg: BulkMaterial,
     repose_angle: float,
@@ -87,8 +118,10 @@ def calibrate_bulk_material(
 ) -> dict:
     """Paper steps 1 and 3: particle density from the bulk density, then the three coefficients
     from the repose angle [deg]. Returns the JSON summary the CLI prints (SI units, degrees)."""
-    from .virtual_tests import calibrate_particle_density, repose_simulation
+    from .bulk_density import calibrate_particle_density
+    from .repose import repose_simulation
 
+    check_calibration_request(method, repose_angle, tolerance, bulk_density, pedestal_angle, count)
     out_dir = Path(out_dir)
     start = time.perf_counter()
     density_runs = 0
@@ -166,8 +199,8 @@ def screen_material(
     """Paper step 2: six factors at 0.5x / 1.5x the file's values, effects on the repose angle, plots."""
     from .designs import analyse_screening, screening_design
     from .plots import interaction_plot, main_effects_plot
+    from .repose import repose_simulation
     from .sweeps import Job, ResultStore, run_sweep
-    from .virtual_tests import repose_simulation
 
     out_dir = Path(out_dir)
     design = screening_design(cfg.factor_values(), kind=kind, center_points=center_points)

@@ -18,6 +18,7 @@ Sweeps run in local processes by default (``--workers``), or on Dask with
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import typer
 
@@ -71,57 +72,44 @@ def bulk(
     json_out: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
     """Calibrate restitution, static and rolling friction (and particle density) to measured values."""
-    from ..calibration.calibrate import METHODS, make_targets
     from ..calibration.material import load_bulk_material
-    from ..calibration.workflow import calibrate_bulk_material
-    from ..errors import InputError
+    from ..calibration.workflow import calibrate_bulk_material, check_calibration_request
 
-    if method not in METHODS:
-        raise InputError(field="--method", value=method, allowed=f"one of {', '.join(METHODS)}")
-    make_targets(
-        {"repose_angle_deg": repose_angle}, {"repose_angle_deg": tolerance}
-    )  # fail before any DEM run
-    if bulk_density is not None:
-        make_targets({"bulk_density_kg_m3": bulk_density})
-    if pedestal_angle is not None:
-        make_targets({"pedestal_angle_deg": pedestal_angle})
-    if count is not None and count < 50:
-        raise InputError(field="--count", value=count, allowed=">= 50 particles")
+    # every argument is checked before the material file is read and any DEM run starts
+    check_calibration_request(method, repose_angle, tolerance, bulk_density, pedestal_angle, count)
     cfg = load_bulk_material(material)
-    summary = calibrate_bulk_material(
-        cfg,
-        repose_angle,
-        bulk_density=bulk_density,
-        method=method,
-        budget=budget,
-        tolerance=tolerance,
-        out_dir=out,
-        seed=seed,
-        count=count,
-        workers=workers,
-        scheduler=_scheduler(scheduler, dask_cluster),
-        progress=progress and not json_out,
-        source=str(material),
-    )
+    options = {
+        "bulk_density": bulk_density, "pedestal_angle": pedestal_angle, "method": method, "budget": budget,
+        "tolerance": tolerance, "out_dir": out, "seed": seed, "count": count, "workers": workers,
+        "scheduler": _scheduler(scheduler, dask_cluster), "progress": progress and not json_out,
+        "source": str(material),
+    }
+    summary = calibrate_bulk_material(cfg, repose_angle, **options)
+    _show(summary, json_out, f"calibrated {cfg.name} ({method})", [(k, summary[k]) for k in _BULK_ROWS])
+    if not json_out:
+        typer.echo(summary["note"])
+        typer.echo(f"calibrated material: {summary['files']['material']}")
+
+
+#: the quantities of ``calibrate bulk``'s table
+_BULK_ROWS = (
+    "restitution",
+    "static_friction",
+    "rolling_friction",
+    "particle_density_kg_m3",
+    "repose_angle_deg",
+    "target_repose_angle_deg",
+    "dem_runs",
+    "converged",
+)
+
+
+def _show(result: Any, json_out: bool, title: str, rows: list[tuple[str, Any]]) -> None:
+    """``--json``: the whole result; otherwise a two-column table of ``rows``."""
     if json_out:
-        print_json(summary)
-        return
-    rows = [
-        (k, summary[k])
-        for k in (
-            "restitution",
-            "static_friction",
-            "rolling_friction",
-            "particle_density_kg_m3",
-            "repose_angle_deg",
-            "target_repose_angle_deg",
-            "dem_runs",
-            "converged",
-        )
-    ]
-    print_table(f"calibrated {cfg.name} ({method})", ["quantity", "value"], rows)
-    typer.echo(summary["note"])
-    typer.echo(f"calibrated material: {summary['files']['material']}")
+        print_json(result)
+    else:
+        print_table(title, ["quantity", "value"], rows)
 
 
 @app.command("repose")
@@ -140,29 +128,21 @@ def repose(
 ) -> None:
     """Run one angle-of-repose test with the material file's parameters."""
     from ..calibration.material import load_bulk_material
-    from ..calibration.virtual_tests import REPOSE_METHODS, run_repose_from_config
-    from ..errors import InputError
+    from ..calibration.repose import check_repose_method, run_repose_from_config
 
-    if method is not None and method not in REPOSE_METHODS:
-        raise InputError(field="--method", value=method, allowed=f"one of {', '.join(REPOSE_METHODS)}")
+    check_repose_method(method)
     cfg = load_bulk_material(material)
     res = run_repose_from_config(
         cfg, seed=seed, count=count, method=method, vtk_dir=vtk, progress=progress and not json_out
     )
-    if json_out:
-        print_json(res.to_dict())
-        return
-    print_table(
-        f"repose test: {cfg.name}",
-        ["quantity", "value"],
-        [
-            ("angle [deg]", res.angle_deg),
-            ("spread over sectors [deg]", res.angle_spread_deg),
-            ("particles", res.particles),
-            ("removed", res.removed),
-            ("wall time [s]", res.runtime_s),
-        ],
-    )
+    rows = [
+        ("angle [deg]", res.angle_deg),
+        ("spread over sectors [deg]", res.angle_spread_deg),
+        ("particles", res.particles),
+        ("removed", res.removed),
+        ("wall time [s]", res.runtime_s),
+    ]
+    _show(res, json_out, f"repose test: {cfg.name}", rows)
 
 
 @app.command("density")
@@ -173,24 +153,18 @@ def density(
     json_out: bool = typer.Option(False, "--json", help="Print JSON."),
 ) -> None:
     """Run one poured bulk-density test with the material file's parameters."""
+    from ..calibration.bulk_density import run_bulk_density_from_config
     from ..calibration.material import load_bulk_material
-    from ..calibration.virtual_tests import run_bulk_density_from_config
 
     cfg = load_bulk_material(material)
     res = run_bulk_density_from_config(cfg, seed=seed, progress=progress and not json_out)
-    if json_out:
-        print_json(res.to_dict())
-        return
-    print_table(
-        f"bulk density: {cfg.name}",
-        ["quantity", "value"],
-        [
-            ("bulk density [kg/m^3]", res.bulk_density_kg_m3),
-            ("solid fraction", res.solid_fraction),
-            ("particles", res.particles),
-            ("wall time [s]", res.runtime_s),
-        ],
-    )
+    rows = [
+        ("bulk density [kg/m^3]", res.bulk_density_kg_m3),
+        ("solid fraction", res.solid_fraction),
+        ("particles", res.particles),
+        ("wall time [s]", res.runtime_s),
+    ]
+    _show(res, json_out, f"bulk density: {cfg.name}", rows)
 
 
 @app.command("screen")
