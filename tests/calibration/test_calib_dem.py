@@ -4,7 +4,7 @@ Truths: the repose angle rises monotonically with static and with rolling fricti
 al., Phys. Rev. E 64 (2001) 021301, and every published DEM study). It levels off at high
 friction: measured here +1.9 deg from rolling friction 0.2 to 0.4 and +2.2 deg from static
 friction 0.5 to 0.9, within the noise of a test-sized pile, so the asserted steps stay below
-that. The density loop must hit a target bulk density within 1 % (issue 6, check 2),
+that. The density loop must hit a target bulk density within 1 %,
 confirmed by an independent run.
 
 The seed-to-seed scatter of one pile is 1.3-1.7 deg at 1500-4000 soft spheres and 3-5 deg

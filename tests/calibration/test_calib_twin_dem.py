@@ -1,4 +1,4 @@
-"""Twin experiment on the DEM engine (issue 6, check 1), slow.
+"""Twin experiment on the DEM engine, slow.
 
 Truth: a repose angle simulated with known (restitution, static friction, rolling friction);
 only that angle is handed to the Bayesian calibrator (budget 16 DEM runs). The calibrated

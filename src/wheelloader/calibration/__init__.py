@@ -1,12 +1,17 @@
 """Bulk-material calibration: virtual laboratory tests, designs, surrogates, sweeps.
 
-The static calibration of the paper (``PAPER.md`` section 5, steps 1-3) as a tool:
+The static calibration of a bulk material as a tool: (1) the particle density from a measured
+bulk density, (2) screening of the six material factors by a fractional factorial design,
+(3) restitution, static and rolling friction from a measured angle of repose:
 
 * :mod:`.angle` - angle of repose measured from a pile's free surface;
-* :mod:`.virtual_tests` - ``bulk_density_test`` and ``repose_angle_test`` on the DEM engine;
+* :mod:`.virtual_tests` - the virtual laboratory tests on the DEM engine, one module each
+  (:mod:`.bulk_density`, :mod:`.repose_cylinder`, :mod:`.repose_pour`, :mod:`.repose_slice`;
+  :mod:`.repose` runs a repose test from the material file's spec, :mod:`.lab` holds what they share);
 * :mod:`.designs` - factors, screening designs (fractional factorial), full factorials, LHS;
 * :mod:`.surrogates` - BP network (MLP) with inversion, Gaussian process with expected improvement;
-* :mod:`.calibrate` - the grid / bp / bayes calibrators and the consistent parameter set;
+* :mod:`.calibrate` - :func:`calibrate` and the grid / bp / bayes calibrators (:mod:`.calibrators`,
+  estimators in the manner of scikit-learn) and the consistent parameter set;
 * :mod:`.sweeps` - the resumable job runner (hash-keyed Parquet store, local pool or Dask);
 * :mod:`.plots` - main-effects, interaction and calibration plots (PNG).
 
@@ -41,6 +46,10 @@ _EXPORTS = {
     "expected_improvement": "surrogates",
     "CalibrationResult": "calibrate",
     "calibrate": "calibrate",
+    "GridCalibrator": "calibrate",
+    "BPCalibrator": "calibrate",
+    "BayesCalibrator": "calibrate",
+    "Calibrator": "calibrate",
     "BulkMaterial": "material",
     "load_bulk_material": "material",
     "repose_angle_test": "virtual_tests",
@@ -49,6 +58,7 @@ _EXPORTS = {
     "ReposeTestResult": "virtual_tests",
     "BulkDensityResult": "virtual_tests",
     "demo_stage": "demo",
+    "CalibrationDemoResult": "demo",
 }
 
 __all__ = sorted(_EXPORTS)

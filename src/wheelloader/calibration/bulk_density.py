@@ -29,6 +29,7 @@ from .lab import (
     rest_speed,
     run_until_rest,
     solid_fraction,
+    split_keywords,
     surface_height,
 )
 from .material import BulkDensityTestSpec, BulkMaterial
@@ -149,43 +150,21 @@ def measure_bulk_density(
 
 
 
-def bulk_density_test(
-    material: Any,
-    interaction: Any,
-    *,
-    particle: Any = None,
-    radius: float | None = None,
-    size_distribution: Any = None,
-    wall_material: Any = None,
-    wall_interaction: Any = None,
-    container_diameters: float = 10.0,
-    fill_height_ratio: float = 0.8,
-    seed: int = 0,
-    max_time: float = 3.0,
-    threads: int | None = None,
-    progress: bool = True,
-    vtk_dir: str | Path | None = None,
-) -> BulkDensityResult:
+_SPEC_KEYWORDS = {"container_diameters": "container_diameters", "fill_height_ratio": "fill_height_ratio"}
+_RUN_KEYWORDS = ("seed", "max_time", "threads", "progress", "vtk_dir")
+
+
+def bulk_density_test(material: Any, interaction: Any, **keywords: Any) -> BulkDensityResult:
     """:func:`measure_bulk_density` from DEM objects: ``material`` (a ``dem.Material``) with
-    ``interaction``; ``particle`` a ``dem.ClumpTemplate`` or None with ``radius`` [m] for plain
-    spheres; ``size_distribution`` scale factors (clumps) or radii (spheres); container side
-    ``container_diameters`` x the particle's volume-equivalent diameter (>= 10);
-    ``fill_height_ratio`` settled bed height / side; ``max_time`` [s]."""
-    lab = LabObjects.build(
-        material,
-        interaction,
-        particle=particle,
-        radius=radius,
-        size_distribution=size_distribution,
-        wall_material=wall_material,
-        wall_interaction=wall_interaction,
-    )
-    spec = BulkDensityTestSpec.model_construct(
-        container_diameters=container_diameters, fill_height_ratio=fill_height_ratio
-    )
-    return measure_bulk_density(
-        lab, spec, seed=seed, max_time=max_time, threads=threads, progress=progress, vtk_dir=vtk_dir
-    )
+    ``interaction``. The particle: ``particle`` a ``dem.ClumpTemplate`` or None with ``radius``
+    [m] for plain spheres, ``size_distribution`` scale factors (clumps) or radii (spheres); the
+    walls: ``wall_material``, ``wall_interaction`` (default steel with ``interaction``); the
+    container: side ``container_diameters`` x the particle's volume-equivalent diameter (10, >=
+    10), ``fill_height_ratio`` settled bed height / side (0.8); the run: ``seed``, ``max_time``
+    [s] (3.0), ``threads``, ``progress``, ``vtk_dir`` as :func:`measure_bulk_density`."""
+    lab_kw, spec_kw, run_kw = split_keywords(keywords, _SPEC_KEYWORDS, _RUN_KEYWORDS, "bulk_density_test")
+    spec = BulkDensityTestSpec.model_construct(**spec_kw)
+    return measure_bulk_density(LabObjects.build(material, interaction, **lab_kw), spec, **run_kw)
 
 
 def run_bulk_density_from_config(

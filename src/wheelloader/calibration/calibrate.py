@@ -36,7 +36,6 @@ mismatch is then the largest of the per-target mismatches in units of their tole
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
@@ -49,7 +48,6 @@ from .calibrators import (
     GridCalibrator,
 )
 from .designs import CALIBRATION_FACTORS
-from .sweeps import ResultStore
 from .targets import Target, make_targets
 
 __all__ = [
@@ -83,45 +81,33 @@ def calibrator(method: str, simulator: Callable[[dict], Mapping[str, Any]], **pa
     return CALIBRATORS[method](simulator, **params)
 
 
+#: the parameters of one method only; :func:`calibrate` takes them for any method, as it always did
+_METHOD_PARAMS = {
+    "levels": ("grid", "bp"),
+    "n_initial": ("bayes",),
+    "seed_scatter": ("bayes",),
+    "explore_runs": ("bayes",),
+}
+
+
 def calibrate(
     simulator: Callable[[dict], Mapping[str, Any]],
     targets: Mapping[str, float] | Sequence[Target],
     *,
     method: str = "bayes",
-    bounds: Mapping[str, tuple[float, float]] | None = None,
-    budget: int | None = None,
-    levels: int = 4,
-    n_initial: int = 8,
-    tolerances: Mapping[str, float] | None = None,
-    fixed_params: Mapping[str, Any] | None = None,
-    seed: int = 0,
-    store: ResultStore | str | Path | None = None,
-    workers: int | None = 1,
-    scheduler: Any = None,
-    progress: bool = True,
-    n_consistent_samples: int = 4096,
-    seed_scatter: Mapping[str, float] | None = None,
-    explore_runs: int = 0,
+    **params: Any,
 ) -> CalibrationResult:
     """Calibrate the factors in ``bounds`` so the simulator's outputs match ``targets``: the
-    calibrator of ``method`` (grid | bp | bayes, module docstring) fitted once; returns its
-    ``result_``.
+    calibrator of ``method`` (grid | bp | bayes, module docstring) built with ``params`` and
+    fitted once; returns its ``result_``.
 
-    ``simulator(params) -> {output name: value}`` is called with ``fixed_params`` plus one value
-    per factor plus ``seed``; ``targets`` maps output names (e.g. ``"repose_angle_deg"`` [deg],
-    ``"bulk_density_kg_m3"`` [kg/m^3]) to measured values; ``budget`` the most simulator runs
-    (grid/bp: sets the levels per factor as floor(budget^(1/k)), bayes: default 16); ``levels``
-    (grid/bp), ``n_initial``, ``seed_scatter`` and ``explore_runs`` (bayes) as the calibrators'
-    constructors (:class:`GridCalibrator`, :class:`BayesCalibrator`); ``store`` a sweep store
-    directory (default: a temporary one) so a re-run reuses finished runs.
+    ``targets`` maps output names (e.g. ``"repose_angle_deg"`` [deg], ``"bulk_density_kg_m3"``
+    [kg/m^3]) to measured values. ``params`` are the calibrators' constructor parameters:
+    ``bounds``, ``budget`` (grid/bp: sets the levels per factor as floor(budget^(1/k)), bayes:
+    default 16), ``tolerances``, ``fixed_params``, ``seed``, ``store``, ``workers``,
+    ``scheduler``, ``progress``, ``n_consistent_samples`` (:class:`Calibrator`), ``levels``
+    (:class:`GridCalibrator`, :class:`BPCalibrator`), ``n_initial``, ``seed_scatter`` and
+    ``explore_runs`` (:class:`BayesCalibrator`); those of another method are ignored.
     """
-    common = dict(
-        bounds=bounds, budget=budget, tolerances=tolerances, fixed_params=fixed_params, seed=seed,
-        store=store, workers=workers, scheduler=scheduler, progress=progress,
-        n_consistent_samples=n_consistent_samples,
-    )
-    if method == "bayes":
-        common.update(n_initial=n_initial, seed_scatter=seed_scatter, explore_runs=explore_runs)
-    elif method in CALIBRATORS:
-        common.update(levels=levels)
-    return calibrator(method, simulator, **common).fit(targets).result_
+    own = {k: v for k, v in params.items() if method in _METHOD_PARAMS.get(k, (method,))}
+    return calibrator(method, simulator, **own).fit(targets).result_

@@ -1,6 +1,6 @@
 """Designs of experiments for bulk-material calibration, and the screening analysis.
 
-* :data:`SCREENING_FACTORS` - the six factors of the paper (PAPER.md section 5): Poisson's
+* :data:`SCREENING_FACTORS` - the six factors of a static DEM calibration: Poisson's
   ratio (A), particle density (B), shear modulus (C), restitution (D), static friction
   (E), rolling friction (F), each with its unit and physical range.
 * :func:`screening_design` - two levels (0.5x and 1.5x a baseline, clipped to the

@@ -24,6 +24,8 @@ __all__ = [
     "ParticleSizes",
     "LabObjects",
     "ReposeRun",
+    "LAB_KEYWORDS",
+    "split_keywords",
     "steel",
     "rest_speed",
     "insert_particles",
@@ -238,6 +240,24 @@ class LabObjects:
             wall_material=objs["wall_material"],
             wall_interaction=objs["wall_interaction"],
         )
+
+
+#: keyword names of a test's DEM objects, as :meth:`LabObjects.build` takes them
+LAB_KEYWORDS = ("particle", "radius", "size_distribution", "wall_material", "wall_interaction")
+
+
+def split_keywords(
+    keywords: dict[str, Any], spec_names: dict[str, str], run_names: tuple[str, ...], entry: str
+) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
+    """Split the keywords of a keyword-form test entry into (DEM-object keywords, spec fields
+    renamed by ``spec_names``, run options in ``run_names``); TypeError for any other name."""
+    unknown = sorted(set(keywords) - set(LAB_KEYWORDS) - set(spec_names) - set(run_names))
+    if unknown:
+        raise TypeError(f"{entry}() got unexpected keyword argument(s): {', '.join(unknown)}")
+    lab = {k: v for k, v in keywords.items() if k in LAB_KEYWORDS}
+    spec = {spec_names[k]: v for k, v in keywords.items() if k in spec_names}
+    run = {k: v for k, v in keywords.items() if k in run_names}
+    return lab, spec, run
 
 
 @dataclass(frozen=True)

@@ -33,8 +33,10 @@ def _level_means(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return levels, np.array([y[x == v].mean() for v in levels])
 
 
-def _save(fig, path: Path) -> Path:
-    """Lay out, write (PNG, 120 dpi) and close ``fig``; returns ``path``."""
+def _save(fig, path: str | Path) -> Path:
+    """Lay out, write (PNG, 120 dpi, folders made) and close ``fig``; returns the path."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -45,8 +47,6 @@ def main_effects_plot(
     result: ScreeningResult, path: str | Path, *, ylabel: str = "repose angle [deg]"
 ) -> Path:
     """Write the main-effects plot of a screening analysis to ``path`` (PNG)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     design, y = result.design, result.response
     k = len(design.factors)
     fig, axes = plt.subplots(1, k, figsize=(2.2 * k, 3.2), sharey=True, squeeze=False)
@@ -66,8 +66,6 @@ def interaction_plot(
     result: ScreeningResult, path: str | Path, *, ylabel: str = "repose angle [deg]"
 ) -> Path:
     """Write the interaction plot (upper triangle of factor pairs) to ``path`` (PNG)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     design, y = result.design, result.response
     factorial = np.any(design.coded != 0, axis=1)
     k = len(design.factors)

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from .lab import LabObjects, ReposeRun, rest_speed
+from .lab import LabObjects, ReposeRun, rest_speed, split_keywords
 from .material import BulkMaterial, ReposeTestSpec
 from .repose_cylinder import lifted_cylinder_test
 from .repose_pour import pour_test
@@ -128,75 +128,45 @@ def repose_test(
     return _GEOMETRIES[spec.method](run)
 
 
-def repose_angle_test(
-    material: Any,
-    interaction: Any,
-    *,
-    particle: Any = None,
-    radius: float | None = None,
-    count: int = 600,
-    method: str = "lifted_cylinder",
-    size_distribution: Any = None,
-    wall_material: Any = None,
-    wall_interaction: Any = None,
-    lift_speed: float = 0.05,
-    aspect: float = 1.5,
-    rest_time: float = 0.4,
-    max_time: float = 6.0,
-    n_sectors: int = 8,
-    seed: int = 0,
-    threads: int | None = None,
-    progress: bool = True,
-    vtk_dir: str | Path | None = None,
-    keep_positions: bool = False,
-    pour_batches: int = 20,
-    slice_length_diameters: float = 12.0,
-) -> ReposeTestResult:
-    """Angle of repose [deg] of ``material`` (``dem.Material``) with ``interaction`` (``dem.Interaction``).
+#: the keyword form's names of the :class:`~.material.ReposeTestSpec` fields
+_SPEC_KEYWORDS = {
+    "method": "method",
+    "count": "count",
+    "lift_speed": "lift_speed_m_s",
+    "aspect": "aspect",
+    "rest_time": "rest_time_s",
+    "max_time": "max_time_s",
+    "n_sectors": "n_sectors",
+    "slice_length_diameters": "slice_length_diameters",
+}
+_RUN_KEYWORDS = ("seed", "threads", "progress", "vtk_dir", "keep_positions", "pour_batches")
 
-    ``particle`` a ``dem.ClumpTemplate`` (or None with ``radius`` [m] for spheres);
-    ``count`` particles; ``method`` ``"lifted_cylinder"``, ``"pedestal_pour"`` or ``"funnel_pour"``;
-    ``lift_speed`` [m/s]; ``aspect`` settled fill height / cylinder diameter;
-    ``rest_time`` [s] the pile is left to spread after the lift (or the last pour), then
-    the run continues until it is at rest (mean speed < 0.01 sqrt(g d)) or stops at
-    ``max_time`` [s] of simulated time (``settled`` says which); ``n_sectors`` of the angle fit;
-    ``pour_batches`` the pour variants insert the particles in that many batches, each when
-    the previous one has fallen through the pour zone; ``slice_length_diameters`` the
-    period of ``"slice_pedestal_drain"`` along the ridge, in particle diameters (>= 6; the
-    angle is then fitted in one y-segment per 2 diameters, ``n_sectors`` is not used).
-    The keyword form of :func:`repose_test` (which takes the file's validated
+
+def repose_angle_test(material: Any, interaction: Any, **keywords: Any) -> ReposeTestResult:
+    """Angle of repose [deg] of ``material`` (``dem.Material``) with ``interaction`` (``dem.Interaction``):
+    the keyword form of :func:`repose_test` (which takes the file's validated
     :class:`~.material.ReposeTestSpec`); returns a :class:`ReposeTestResult`.
+
+    The particle: ``particle`` a ``dem.ClumpTemplate`` (or None with ``radius`` [m] for
+    spheres), ``size_distribution``; the walls: ``wall_material``, ``wall_interaction``
+    (default steel with ``interaction``). The test, by the spec's defaults: ``count`` particles
+    (600); ``method`` (``"lifted_cylinder"``, ``"pedestal_pour"``, ``"funnel_pour"``,
+    ``"slice_pedestal_drain"``, ``"slice_pedestal_pour"``); ``lift_speed`` [m/s] (0.05);
+    ``aspect`` settled fill height / cylinder diameter (1.5); ``rest_time`` [s] (0.4) the pile is
+    left to spread after the lift (or the last pour), then the run continues until it is at rest
+    (mean speed < 0.01 sqrt(g d)) or stops at ``max_time`` [s] (6.0) of simulated time
+    (``settled`` says which); ``n_sectors`` of the angle fit (8); ``slice_length_diameters`` the
+    period of the slice methods along the ridge, in particle diameters (12, >= 6; the angle is
+    then fitted in one y-segment per 2 diameters, ``n_sectors`` is not used). The run:
+    ``seed``, ``threads``, ``progress``, ``vtk_dir``, ``keep_positions``, ``pour_batches`` as
+    :func:`repose_test`.
     """
-    spec = ReposeTestSpec.model_construct(
-        method=method,
-        count=int(count),
-        lift_speed_m_s=lift_speed,
-        aspect=aspect,
-        rest_time_s=rest_time,
-        max_time_s=max_time,
-        n_sectors=n_sectors,
-        slice_length_diameters=slice_length_diameters,
-    )
+    lab_kw, spec_kw, run_kw = split_keywords(keywords, _SPEC_KEYWORDS, _RUN_KEYWORDS, "repose_angle_test")
+    if "count" in spec_kw:
+        spec_kw["count"] = int(spec_kw["count"])
+    spec = ReposeTestSpec.model_construct(**spec_kw)
     check_repose_spec(spec)
-    lab = LabObjects.build(
-        material,
-        interaction,
-        particle=particle,
-        radius=radius,
-        size_distribution=size_distribution,
-        wall_material=wall_material,
-        wall_interaction=wall_interaction,
-    )
-    return repose_test(
-        lab,
-        spec,
-        seed=seed,
-        threads=threads,
-        progress=progress,
-        vtk_dir=vtk_dir,
-        keep_positions=keep_positions,
-        pour_batches=pour_batches,
-    )
+    return repose_test(LabObjects.build(material, interaction, **lab_kw), spec, **run_kw)
 
 
 def repose_simulation(params: dict) -> dict:

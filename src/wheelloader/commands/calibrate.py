@@ -104,6 +104,17 @@ _BULK_ROWS = (
 )
 
 
+#: table label -> result field of ``calibrate repose`` and ``calibrate density``
+_REPOSE_ROWS = {"angle [deg]": "angle_deg", "spread over sectors [deg]": "angle_spread_deg",
+                "particles": "particles", "removed": "removed", "wall time [s]": "runtime_s"}
+_DENSITY_ROWS = {"bulk density [kg/m^3]": "bulk_density_kg_m3", "solid fraction": "solid_fraction",
+                 "particles": "particles", "wall time [s]": "runtime_s"}
+
+
+def _fields(result: Any, rows: dict[str, str]) -> list[tuple[str, Any]]:
+    return [(label, getattr(result, name)) for label, name in rows.items()]
+
+
 def _show(result: Any, json_out: bool, title: str, rows: list[tuple[str, Any]]) -> None:
     """``--json``: the whole result; otherwise a two-column table of ``rows``."""
     if json_out:
@@ -135,14 +146,7 @@ def repose(
     res = run_repose_from_config(
         cfg, seed=seed, count=count, method=method, vtk_dir=vtk, progress=progress and not json_out
     )
-    rows = [
-        ("angle [deg]", res.angle_deg),
-        ("spread over sectors [deg]", res.angle_spread_deg),
-        ("particles", res.particles),
-        ("removed", res.removed),
-        ("wall time [s]", res.runtime_s),
-    ]
-    _show(res, json_out, f"repose test: {cfg.name}", rows)
+    _show(res, json_out, f"repose test: {cfg.name}", _fields(res, _REPOSE_ROWS))
 
 
 @app.command("density")
@@ -158,13 +162,7 @@ def density(
 
     cfg = load_bulk_material(material)
     res = run_bulk_density_from_config(cfg, seed=seed, progress=progress and not json_out)
-    rows = [
-        ("bulk density [kg/m^3]", res.bulk_density_kg_m3),
-        ("solid fraction", res.solid_fraction),
-        ("particles", res.particles),
-        ("wall time [s]", res.runtime_s),
-    ]
-    _show(res, json_out, f"bulk density: {cfg.name}", rows)
+    _show(res, json_out, f"bulk density: {cfg.name}", _fields(res, _DENSITY_ROWS))
 
 
 @app.command("screen")
@@ -188,17 +186,12 @@ def screen(
     from ..calibration.workflow import screen_material
 
     cfg = load_bulk_material(material)
-    summary = screen_material(
-        cfg,
-        out_dir=out,
-        kind=kind,
-        center_points=center_points,
-        seed=seed,
-        count=count,
-        workers=workers,
-        scheduler=_scheduler(scheduler, dask_cluster),
-        progress=progress and not json_out,
-    )
+    options = {
+        "out_dir": out, "kind": kind, "center_points": center_points, "seed": seed, "count": count,
+        "workers": workers, "scheduler": _scheduler(scheduler, dask_cluster),
+        "progress": progress and not json_out,
+    }
+    summary = screen_material(cfg, **options)
     if json_out:
         print_json(summary)
         return
