@@ -19,13 +19,10 @@ from pathlib import Path
 
 import pytest
 
+from wheelloader.calibration.bulk_density import calibrate_particle_density, run_bulk_density_from_config
 from wheelloader.calibration.material import load_bulk_material
-from wheelloader.calibration.virtual_tests import (
-    calibrate_particle_density,
-    replicate_seeds,
-    run_bulk_density_from_config,
-    run_repose_from_config,
-)
+from wheelloader.calibration.repose import run_repose_from_config
+from wheelloader.calibration.repose_result import replicate_seeds
 
 ROOT = Path(__file__).resolve().parents[2]
 ORE = ROOT / "examples" / "materials" / "ore.yaml"

@@ -53,3 +53,16 @@ def test_replicates_in_the_material_file() -> None:
     data["repose_test"]["replicates"] = 0
     with pytest.raises(ValueError, match="replicates"):
         type(cfg).model_validate(data)
+
+
+def test_the_old_import_path_and_keyword_entries_keep_working() -> None:
+    """virtual_tests re-exports the split modules' names; the keyword entries reject unknown names."""
+    from wheelloader.calibration import repose, virtual_tests
+    from wheelloader.calibration.bulk_density import bulk_density_test
+
+    assert virtual_tests.repose_angle_test is repose.repose_angle_test
+    assert virtual_tests.average_replicates is average_replicates
+    with pytest.raises(TypeError, match="lift_sped"):
+        repose.repose_angle_test(None, None, radius=0.005, lift_sped=0.1)
+    with pytest.raises(TypeError, match="container"):
+        bulk_density_test(None, None, radius=0.005, container=12.0)

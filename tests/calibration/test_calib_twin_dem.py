@@ -7,7 +7,7 @@ known parameters must lie inside the reported consistent set.
 
 The repose test is the low-noise slice geometry ``slice_pedestal_pour`` (a ridge poured onto a
 raised strip in a slice periodic along the ridge; the fixed-base angle of the retained ridge,
-see ``virtual_tests``), here with a 12-diameter period (6000 spheres poured). Its
+see ``repose_slice``), here with a 12-diameter period (6000 spheres poured). Its
 seed-to-seed scatter is 0.23 deg (8 seeds; 0.35 deg at the 6-diameter period the test used
 before, docs/validation-calibration.md 5.1b). The replay differs from the target by the
 calibration's own error plus the scatter of two evaluations, so the scatter decides whether a
@@ -29,7 +29,7 @@ import pytest
 
 from wheelloader.calibration.calibrate import calibrate
 from wheelloader.calibration.material import load_bulk_material
-from wheelloader.calibration.virtual_tests import repose_simulation
+from wheelloader.calibration.repose import repose_simulation
 
 ROOT = Path(__file__).resolve().parents[2]
 SOFT = ROOT / "examples" / "materials" / "soft_spheres.yaml"
@@ -92,7 +92,7 @@ def test_twin_experiment_on_the_dem(tmp_path: Path) -> None:
 def test_slice_methods_reject_bad_sizes() -> None:
     """Bad sizes fail before any DEM work, naming field, value and what is allowed."""
     from wheelloader import dem
-    from wheelloader.calibration.virtual_tests import repose_angle_test
+    from wheelloader.calibration.repose import repose_angle_test
     from wheelloader.errors import InputError
 
     mat = dem.Material("soft", density=2500.0, poisson_ratio=0.25, shear_modulus=1e6)
