@@ -33,12 +33,20 @@ def _level_means(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return levels, np.array([y[x == v].mean() for v in levels])
 
 
+def _save(fig, path: str | Path) -> Path:
+    """Lay out, write (PNG, 120 dpi, folders made) and close ``fig``; returns the path."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def main_effects_plot(
     result: ScreeningResult, path: str | Path, *, ylabel: str = "repose angle [deg]"
 ) -> Path:
     """Write the main-effects plot of a screening analysis to ``path`` (PNG)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     design, y = result.design, result.response
     k = len(design.factors)
     fig, axes = plt.subplots(1, k, figsize=(2.2 * k, 3.2), sharey=True, squeeze=False)
@@ -51,18 +59,13 @@ def main_effects_plot(
         ax.ticklabel_format(axis="x", style="sci", scilimits=(-2, 3))
     axes[0][0].set_ylabel(ylabel)
     fig.suptitle("Main effects", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def interaction_plot(
     result: ScreeningResult, path: str | Path, *, ylabel: str = "repose angle [deg]"
 ) -> Path:
     """Write the interaction plot (upper triangle of factor pairs) to ``path`` (PNG)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     design, y = result.design, result.response
     factorial = np.any(design.coded != 0, axis=1)
     k = len(design.factors)
@@ -89,10 +92,7 @@ def interaction_plot(
     ]
     fig.legend(handles, ["second factor low", "second factor high"], loc="lower left", fontsize=8)
     fig.suptitle("Two-factor interactions (first factor on x, lines: second factor low/high)", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def calibration_history_plot(
@@ -128,10 +128,7 @@ def calibration_history_plot(
     ax.set_ylabel("repose angle [deg]")
     ax.set_title(title)
     ax.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def consistent_set_plot(
@@ -162,7 +159,4 @@ def consistent_set_plot(
         ax.set_ylabel(names[j])
     axes[0][0].legend(fontsize=7)
     fig.suptitle("Parameter sets consistent with the target(s)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
