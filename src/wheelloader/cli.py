@@ -9,8 +9,6 @@ kW, degrees) here and in the reports only.
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import sys
 from pathlib import Path
 
@@ -19,15 +17,16 @@ import typer
 from typer.core import TyperGroup
 
 from . import __version__
+from .commands import bucket, calibrate, dem, empirical, power
 from .errors import InputError, SimulationError
 
-# (command name, module, one-line help); a module that does not exist yet is skipped
-COMMAND_GROUPS: list[tuple[str, str, str]] = [
-    ("empirical", "wheelloader.commands.empirical", "Empirical shovel-force formula (paper Eq. 1-3)."),
-    ("dem", "wheelloader.commands.dem", "Discrete-element engine: run and inspect simulations."),
-    ("bucket", "wheelloader.commands.bucket", "Bucket geometry, Z-bar linkage and the loader catalog."),
-    ("calibrate", "wheelloader.commands.calibrate", "Calibrate a bulk material from site tests."),
-    ("power", "wheelloader.commands.power", "Electric drivetrain: traction, slip and power matching."),
+# (command name, command module, one-line help); explicit imports, so a broken module fails loudly
+COMMAND_GROUPS: list[tuple[str, object, str]] = [
+    ("empirical", empirical, "Empirical shovel-force formula (paper Eq. 1-3)."),
+    ("dem", dem, "Discrete-element engine: run and inspect simulations."),
+    ("bucket", bucket, "Bucket geometry, Z-bar linkage and the loader catalog."),
+    ("calibrate", calibrate, "Calibrate a bulk material from site tests."),
+    ("power", power, "Electric drivetrain: traction, slip and power matching."),
 ]
 
 
@@ -85,10 +84,7 @@ def demo(
 
 def _mount_groups() -> None:
     for name, module, help_text in COMMAND_GROUPS:
-        if importlib.util.find_spec(module) is None:
-            continue
-        group = importlib.import_module(module).app
-        app.add_typer(group, name=name, help=help_text)
+        app.add_typer(module.app, name=name, help=help_text)  # type: ignore[attr-defined]
 
 
 _mount_groups()

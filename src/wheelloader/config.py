@@ -20,6 +20,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from .errors import InputError
+from .validation import interval_text
 
 __all__ = ["ConfigModel", "quantity", "load_yaml", "validate_mapping", "format_validation_error",
            "dump_yaml"]
@@ -31,12 +32,6 @@ class ConfigModel(BaseModel):
     """Base of all config models: extra keys forbidden, values validated on assignment."""
 
     model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=False)
-
-
-def _range_text(gt: float | None, ge: float | None, lt: float | None, le: float | None) -> str:
-    lo = f"({gt:g}" if gt is not None else (f"[{ge:g}" if ge is not None else "(-inf")
-    hi = f"{lt:g})" if lt is not None else (f"{le:g}]" if le is not None else "inf)")
-    return f"{lo}, {hi}"
 
 
 def quantity(
@@ -55,7 +50,7 @@ def quantity(
     The description is completed with the unit and the allowed interval, e.g.
     ``"bucket inner width [m], allowed (0, 10]"``.
     """
-    text = f"{description} [{unit}], allowed {_range_text(gt, ge, lt, le)}".strip()
+    text = f"{description} [{unit}], allowed {interval_text(gt, ge, lt, le)}".strip()
     return Field(
         default,
         description=text,

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputError
+from .validation import bounds_text, in_range
 
 __all__ = ["Column", "read_csv"]
 
@@ -37,28 +38,15 @@ class Column:
     le: float | None = None
 
     def allowed(self) -> str:
+        """What the column accepts, e.g. ``expected > 0 [m]`` (its range in its SI unit)."""
         if self.text:
             return "a non-empty text"
-        parts = []
-        if self.gt is not None:
-            parts.append(f"> {self.gt:g}")
-        if self.ge is not None:
-            parts.append(f">= {self.ge:g}")
-        if self.lt is not None:
-            parts.append(f"< {self.lt:g}")
-        if self.le is not None:
-            parts.append(f"<= {self.le:g}")
-        rng = " and ".join(parts) if parts else "any finite number"
+        rng = bounds_text(self.gt, self.ge, self.lt, self.le)
         return f"expected {rng}" + (f" [{self.unit}]" if self.unit else "")
 
     def check(self, value: float) -> bool:
-        return (
-            math.isfinite(value)
-            and (self.gt is None or value > self.gt)
-            and (self.ge is None or value >= self.ge)
-            and (self.lt is None or value < self.lt)
-            and (self.le is None or value <= self.le)
-        )
+        """True if ``value`` is finite and within the column's range."""
+        return in_range(value, gt=self.gt, ge=self.ge, lt=self.lt, le=self.le)
 
 
 def read_csv(

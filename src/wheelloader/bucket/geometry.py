@@ -28,11 +28,17 @@ import numpy as np
 from pydantic import ValidationInfo, field_validator
 
 from ..config import ConfigModel, quantity
+from ..constants import STEEL_DENSITY
 from ..errors import InputError
+from ..validation import check_range
 
 __all__ = ["BucketDesign", "Bucket", "heap_volume", "fit_to_capacity", "STEEL_DENSITY"]
 
-STEEL_DENSITY = 7850.0  # kg/m^3, structural steel
+
+def _validated_before(info: ValidationInfo, *names: str) -> dict | None:
+    """The earlier fields a cross-field check needs, or None if one of them failed (its own
+    error is reported then)."""
+    return info.data if all(k in info.data for k in names) else None
 
 
 class BucketDesign(ConfigModel):
@@ -65,8 +71,8 @@ class BucketDesign(ConfigModel):
     @field_validator("heel_radius")
     @classmethod
     def _heel_fits(cls, radius: float, info: ValidationInfo) -> float:
-        d = info.data
-        if not all(k in d for k in ("floor_length", "back_wall_height", "back_wall_angle_deg")):
+        d = _validated_before(info, "floor_length", "back_wall_height", "back_wall_angle_deg")
+        if d is None:
             return radius
         lean = math.radians(d["back_wall_angle_deg"])
         tangent = radius / math.tan(0.5 * (math.pi / 2 + lean))
@@ -78,8 +84,8 @@ class BucketDesign(ConfigModel):
     @field_validator("hinge_behind_corner")
     @classmethod
     def _wall_in_front_of_pin(cls, x: float, info: ValidationInfo) -> float:
-        d = info.data
-        if not all(k in d for k in ("back_wall_angle_deg", "hinge_above_floor", "plate_thickness")):
+        d = _validated_before(info, "back_wall_angle_deg", "hinge_above_floor", "plate_thickness")
+        if d is None:
             return x
         lean = math.radians(d["back_wall_angle_deg"])
         need = d["hinge_above_floor"] * math.tan(lean) + d["plate_thickness"]
@@ -535,8 +541,7 @@ def fit_to_capacity(design: BucketDesign, target_heaped_m3: float, inner_width: 
     """
     from scipy.optimize import brentq
 
-    if not (target_heaped_m3 > 0 and math.isfinite(target_heaped_m3)):
-        raise InputError(field="target_heaped_m3", value=target_heaped_m3, allowed="must be > 0 m^3")
+    check_range("target_heaped_m3", target_heaped_m3, gt=0, unit="m^3")
     base = design.model_copy(update={"inner_width": inner_width}) if inner_width is not None else design
     names = ["back_wall_height", "heel_radius", "spill_guard_height", "side_plate_cutback",
              "hinge_above_floor", "hinge_behind_corner"]

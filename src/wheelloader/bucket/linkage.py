@@ -31,11 +31,10 @@ import numpy as np
 from pydantic import ValidationInfo, field_validator
 
 from ..config import ConfigModel, quantity
+from ..constants import GRAVITY
 from ..errors import InputError
 
 __all__ = ["CylinderSpec", "LinkageDesign", "ZBarLinkage", "Pose", "GRAVITY"]
-
-GRAVITY = 9.80665  # m/s^2
 
 Point = tuple[float, float]
 

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..validation import check_range
 from .geometry import heap_volume
 
 __all__ = ["mesh_capacity", "load_stl", "MAX_RAYS"]
@@ -51,8 +52,7 @@ def mesh_capacity(mesh, *, spacing: float = 0.01, inner_width: float | None = No
     Returns ``struck_capacity_m3``, ``heaped_capacity_m3``, ``strike_length_m``,
     ``inner_width_m`` (given or detected) and ``spacing_m``.
     """
-    if not (spacing > 0 and math.isfinite(spacing)):
-        raise InputError(field="spacing", value=spacing, allowed="must be > 0 m")
+    check_range("spacing", spacing, gt=0, unit="m")
     v = np.asarray(mesh.vertices, dtype=float)
     f = np.asarray(mesh.faces, dtype=np.int64)
     if len(f) == 0:

@@ -7,13 +7,17 @@ from pathlib import Path
 
 import typer
 
+from ..constants import STEEL_DENSITY
 from ..errors import InputError
+from ..validation import check_range
 from ._common import print_json, print_table
 
 app = typer.Typer(help="Bucket geometry, Z-bar linkage and the loader catalog.", no_args_is_help=True)
 
 CLASS_HELP = "Catalog class: 3t, 5t, 7t, 9t, 12t, 15t or 35t."
 CONFIG_HELP = "Machine YAML (schema: wheelloader.bucket.MachineConfig) instead of a catalog class."
+_CLASS = typer.Option(None, "--class", help=CLASS_HELP)
+_CONFIG = typer.Option(None, "--config", help=CONFIG_HELP)
 
 
 def _machine(class_name: str | None, config: Path | None):
@@ -29,8 +33,8 @@ def _machine(class_name: str | None, config: Path | None):
 @app.command()
 def show(
     config_arg: Path | None = typer.Argument(None, metavar="[LOADER.yaml]", help=CONFIG_HELP),
-    class_name: str | None = typer.Option(None, "--class", help=CLASS_HELP),
-    config: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+    class_name: str | None = _CLASS,
+    config: Path | None = _CONFIG,
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
     out: Path | None = typer.Option(None, "--out", help="Write profile, linkage, envelope PNG and STL here."),
 ) -> None:
@@ -82,8 +86,8 @@ def linkage(
     hinge_height: float | None = typer.Option(None, "--hinge-height", help="Inverse: hinge-pin height [m]."),
     bucket_angle: float | None = typer.Option(None, "--bucket-angle",
                                               help="Inverse: floor angle [deg], + = tilted back."),
-    class_name: str | None = typer.Option(None, "--class", help=CLASS_HELP),
-    config: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+    class_name: str | None = _CLASS,
+    config: Path | None = _CONFIG,
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
     plot: Path | None = typer.Option(None, "--plot", help="Write a PNG of the linkage at this pose."),
 ) -> None:
@@ -124,8 +128,8 @@ def trajectory(
     strokes_csv: Path = typer.Argument(
         ..., help="CSV: time_s, lift_stroke_m, tilt_stroke_m, travel_m or speed_mps."),
     out: Path = typer.Option(..., "--out", help="Motion CSV: time_s, x_m, y_m, z_m, qw, qx, qy, qz."),
-    class_name: str | None = typer.Option(None, "--class", help=CLASS_HELP),
-    config: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+    class_name: str | None = _CLASS,
+    config: Path | None = _CONFIG,
     start_x: float = typer.Option(0.0, "--start-x", help="World x [m] of the machine origin at travel 0."),
     json_out: bool = typer.Option(False, "--json", help="Print a JSON summary."),
 ) -> None:
@@ -152,8 +156,8 @@ def forces(
     wrenches_csv: Path = typer.Argument(
         ..., help="CSV: time_s, lift/tilt strokes, fx_N, fz_N, my_Nm (about the hinge pin)."),
     out: Path = typer.Option(..., "--out", help="CSV with cylinder forces [N] and pressures [Pa]."),
-    class_name: str | None = typer.Option(None, "--class", help=CLASS_HELP),
-    config: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+    class_name: str | None = _CLASS,
+    config: Path | None = _CONFIG,
     json_out: bool = typer.Option(False, "--json", help="Print a JSON summary (peaks)."),
 ) -> None:
     """Lift and tilt cylinder forces and pressures from a time series of bucket wrenches."""
@@ -180,14 +184,13 @@ def capacity(
     stl: Path = typer.Argument(..., help="Bucket mesh (STL, metres, bucket body frame, no teeth)."),
     spacing: float = typer.Option(0.01, "--spacing", help="Ray grid spacing [m]."),
     inner_width: float | None = typer.Option(None, "--inner-width", help="Inner width [m], else detected."),
-    density: float = typer.Option(7850.0, "--density", help="Shell density [kg/m^3] for the mass."),
+    density: float = typer.Option(STEEL_DENSITY, "--density", help="Shell density [kg/m^3] for the mass."),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
 ) -> None:
     """ISO 7546 struck and heaped capacity of a CAD bucket mesh (ray casting), and its mass."""
     from ..bucket import load_stl, mesh_capacity
 
-    if not (density > 0):
-        raise InputError(field="--density", value=density, allowed="must be > 0 kg/m^3")
+    check_range("--density", density, gt=0, unit="kg/m^3")
     mesh = load_stl(stl)
     out = mesh_capacity(mesh, spacing=spacing, inner_width=inner_width)
     out["watertight"] = bool(mesh.is_watertight)

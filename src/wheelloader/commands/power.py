@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from ..errors import InputError
+from ..validation import check_range
 from ._common import print_json, print_table
 
 app = typer.Typer(no_args_is_help=True, help="Electric drivetrain: traction, slip and power matching.")
@@ -30,8 +31,7 @@ def _force(path: Path | None, vehicle, peak_kN: float | None):
 
     force = ShovelForce.from_csv(path) if path is not None else ShovelForce.empirical(vehicle)
     if peak_kN is not None:
-        if peak_kN <= 0:
-            raise InputError(field="--peak-force-kN", value=peak_kN, allowed="must be > 0 kN")
+        check_range("--peak-force-kN", peak_kN, gt=0, unit="kN")
         force = force.scaled_to_peak(peak_kN * 1e3)
     return force
 

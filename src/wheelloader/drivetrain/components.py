@@ -18,7 +18,9 @@ import numpy as np
 from pydantic import ValidationInfo, field_validator
 
 from ..config import ConfigModel, quantity
+from ..constants import GRAVITY
 from ..errors import InputError
+from ..validation import check_range
 
 __all__ = [
     "DieselEngine",
@@ -243,13 +245,11 @@ class PumpMotor(ConfigModel):
     working_device_mass: float = quantity(..., unit="kg", ge=0, le=1e6,
                                           description="effective lifted mass of arms and bucket")
 
-    def lift_power(self, payload: float, lift_height: float, duration: float, g: float = 9.81) -> float:
+    def lift_power(self, payload: float, lift_height: float, duration: float, g: float = GRAVITY) -> float:
         """Electrical power [W] to lift ``payload`` [kg] + the device by ``lift_height`` [m] in
         ``duration`` [s]; raises InputError if it exceeds the pump motor rating."""
-        if duration <= 0:
-            raise InputError(field="duration", value=duration, allowed="must be > 0 s")
-        if payload < 0:
-            raise InputError(field="payload", value=payload, allowed="must be >= 0 kg")
+        check_range("duration", duration, gt=0, unit="s")
+        check_range("payload", payload, ge=0, unit="kg")
         hydraulic = (payload + self.working_device_mass) * g * max(lift_height, 0.0) / duration
         p = hydraulic / (self.hydraulic_efficiency * self.motor_efficiency)
         if p > self.rated_power * (1 + 1e-9):

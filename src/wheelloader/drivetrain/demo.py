@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 
 from ..errors import InputError
+from ..results import to_jsonable
 from .matching import PAPER_TABLE3, MatchRequirements, match_power, max_feasible_shovel_force
 from .plots import plot_efficiency_map, plot_pareto, plot_run, plot_strategies, plot_traction
 from .reports import shovel_report, strategy_comparison
@@ -14,12 +15,6 @@ from .scenarios import ShovelForce
 from .vehicle import load_vehicle
 
 __all__ = ["demo_stage"]
-
-
-def _jsonable(obj):
-    from ..commands._common import to_jsonable
-
-    return to_jsonable(obj)
 
 
 def demo_stage(out_dir: Path, quick: bool = False, shovel_force_N: float | None = None) -> dict:
@@ -109,6 +104,6 @@ def demo_stage(out_dir: Path, quick: bool = False, shovel_force_N: float | None 
         "files": [str(f) for f in files],
         "runtime_s": time.perf_counter() - t_start,
     }
-    summary = _jsonable(summary)
+    summary = to_jsonable(summary)
     (out / "summary.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
     return summary

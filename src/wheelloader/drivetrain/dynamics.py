@@ -37,6 +37,7 @@ import pandas as pd
 from scipy.integrate import solve_ivp
 
 from ..errors import InputError, SimulationError
+from ..validation import check_range
 from .components import torque_envelope
 from .scenarios import Phase, Scenario
 from .strategies import Strategy, StrategyContext, make_strategy
@@ -327,11 +328,9 @@ def simulate(vehicle: Vehicle, scenario: Scenario | str, strategy: Strategy | st
         strategy = make_strategy(strategy)
     if isinstance(scenario, str):
         scenario = named_scenario(vehicle, scenario)
-    if not (0.0 < dt <= 1.0):
-        raise InputError(field="dt", value=dt, allowed="must be in (0, 1] s")
+    check_range("dt", dt, gt=0.0, le=1.0, unit="s")
     max_step = 5.0 * dt if max_step is None else max_step
-    if not max_step > 0:
-        raise InputError(field="max_step", value=max_step, allowed="must be > 0 s")
+    check_range("max_step", max_step, gt=0, unit="s")
     ground = vehicle.ground_model(scenario.ground)
     c = _Consts.build(vehicle, ground)
     n_state = _N_DYN + len(ENERGY_TERMS)

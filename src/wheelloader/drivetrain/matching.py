@@ -31,6 +31,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from ..errors import InputError, SimulationError
+from ..validation import check_range
 from .dynamics import simulate
 from .scenarios import ShovelForce, accelerate, shovel
 from .strategies import Strategy
@@ -69,16 +70,12 @@ class MatchRequirements:
     power_margin: float = 1.05
 
     def __post_init__(self) -> None:
-        if self.shovel_force is not None and not self.shovel_force > 0:
-            raise InputError(field="shovel_force", value=self.shovel_force, allowed="must be > 0 N")
-        if not 0 < self.allowed_slip < 1:
-            raise InputError(field="allowed_slip", value=self.allowed_slip, allowed="must be in (0, 1)")
-        if not self.insertion_speed > 0:
-            raise InputError(field="insertion_speed", value=self.insertion_speed, allowed="must be > 0 m/s")
-        if not 1.0 <= self.power_margin <= 2.0:
-            raise InputError(field="power_margin", value=self.power_margin, allowed="must be in [1, 2]")
-        if not self.slip_weight >= 0:
-            raise InputError(field="slip_weight", value=self.slip_weight, allowed="must be >= 0")
+        if self.shovel_force is not None:
+            check_range("shovel_force", self.shovel_force, gt=0, unit="N")
+        check_range("allowed_slip", self.allowed_slip, gt=0, lt=1)
+        check_range("insertion_speed", self.insertion_speed, gt=0, unit="m/s")
+        check_range("power_margin", self.power_margin, ge=1.0, le=2.0)
+        check_range("slip_weight", self.slip_weight, ge=0)
 
 
 @dataclass

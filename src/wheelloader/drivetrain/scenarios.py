@@ -23,6 +23,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..tables import Column, read_csv
+from ..validation import check_range
 from .vehicle import Vehicle
 
 __all__ = ["ShovelForce", "Phase", "Scenario", "accelerate", "shovel", "v_cycle", "EMPIRICAL_K",
@@ -85,8 +86,7 @@ class ShovelForce:
 
     def scaled_to_peak(self, peak: float) -> ShovelForce:
         """The same shape with its maximum set to ``peak`` [N]."""
-        if peak <= 0:
-            raise InputError(field="shovel_force_N", value=peak, allowed="must be > 0 N")
+        check_range("shovel_force_N", peak, gt=0, unit="N")
         return replace(self, force=self.force * (peak / self.peak),
                        label=f"{self.label} scaled to {peak:.0f} N")
 
@@ -181,12 +181,9 @@ class Phase:
     shovel: ShovelForce | None = None
 
     def __post_init__(self) -> None:
-        if not (self.duration > 0 and math.isfinite(self.duration)):
-            raise InputError(field=f"{self.name}.duration", value=self.duration, allowed="must be > 0 s")
+        check_range(f"{self.name}.duration", self.duration, gt=0, unit="s")
         for name in ("payload", "fill_payload", "pump_power"):
-            if getattr(self, name) < 0:
-                raise InputError(field=f"{self.name}.{name}", value=getattr(self, name),
-                                 allowed="must be >= 0")
+            check_range(f"{self.name}.{name}", getattr(self, name), ge=0)
         if self.acceleration <= 0 or self.stop_time <= 0 or self.cruise_speed <= 0:
             raise InputError(field=f"{self.name}.acceleration/stop_time/cruise_speed",
                              value=(self.acceleration, self.stop_time, self.cruise_speed),
@@ -242,8 +239,7 @@ class Scenario:
     def __post_init__(self) -> None:
         if not self.phases:
             raise InputError("a scenario needs at least one phase")
-        if not -0.6 < self.grade < 0.6:
-            raise InputError(field="grade", value=self.grade, allowed="must be within (-0.6, 0.6) rad")
+        check_range("grade", self.grade, gt=-0.6, lt=0.6, unit="rad")
 
 
 def accelerate(vehicle: Vehicle, load: Literal["none", "full"] = "none", ground: str | None = None,

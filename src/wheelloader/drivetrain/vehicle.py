@@ -16,6 +16,7 @@ import yaml
 from pydantic import ValidationInfo, field_validator
 
 from ..config import ConfigModel, load_yaml, quantity, validate_mapping
+from ..constants import GRAVITY
 from ..errors import InputError
 from .components import DieselEngine, Generator, Inverter, PumpMotor, Reducer, TractionMotor
 from .tyre import Ground, Tyre
@@ -30,10 +31,6 @@ __all__ = [
     "ground_names",
     "bundled_vehicle_path",
 ]
-
-GRAVITY = 9.81
-"""Gravitational acceleration [m/s^2] used throughout the drivetrain model (rounded; the
-standard value 9.80665, used by :mod:`wheelloader.bucket`, differs by 0.03 %)."""
 
 _DATA = "drivetrain"
 _BUNDLED = {"35t": "ewl_35t.yaml"}

@@ -10,8 +10,6 @@ Stages run in order; a finished stage's files are kept even if a later one fails
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import json
 import time
 from collections.abc import Callable
@@ -19,8 +17,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..commands._common import to_jsonable
+from .. import bucket, drivetrain
 from ..empirical import bundled_measurements_path, calibrate, plot_calibration, read_measurements
+from ..results import to_jsonable
 
 __all__ = ["DemoSummary", "run_demo", "empirical_stage"]
 
@@ -39,18 +38,8 @@ class DemoSummary:
         return out
 
 
-def _optional_stage(module: str) -> Callable[..., dict[str, Any]] | None:
-    if importlib.util.find_spec(module) is None:
-        return None
-    return getattr(importlib.import_module(module), "demo_stage", None)
-
-
 def _catalog_predictions(result) -> dict[str, float]:
-    """Eq. (1) shovel force [N] of every catalog class, if the bucket catalog exists."""
-    try:
-        from .. import bucket
-    except ImportError:
-        return {}
+    """Eq. (1) shovel force [N] of every catalog class."""
     out = {}
     for row in bucket.catalog():
         name = str(row["class"])
@@ -75,12 +64,27 @@ def empirical_stage(out_dir: Path, quick: bool = False) -> dict[str, Any]:
     return data
 
 
-def _power_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> dict[str, Any] | None:
-    fn = _optional_stage("wheelloader.drivetrain")
-    if fn is None:
-        return None
+def _calibration_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> Any:
+    from ..calibration import demo_stage  # imported when run: it loads the compiled DEM engine
+
+    return demo_stage(out_dir, quick=quick)
+
+
+def _dem_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> Any:
+    from ..dem import demo_stage
+
+    return demo_stage(out_dir, quick=quick)
+
+
+def _dem_mesh_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> Any:
+    from ..dem.mesh import demo_stage
+
+    return demo_stage(out_dir, quick=quick)
+
+
+def _power_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> Any:
     force = results.get("empirical", {}).get("predicted_N", {}).get("35t")
-    return fn(out_dir, quick=quick, shovel_force_N=force)
+    return drivetrain.demo_stage(out_dir, quick=quick, shovel_force_N=force)
 
 
 def _headline(name: str, data: dict[str, Any]) -> str:
@@ -104,6 +108,11 @@ def _headline(name: str, data: dict[str, Any]) -> str:
     return ""
 
 
+def _as_dict(data: Any) -> dict[str, Any]:
+    """A stage's result as a plain dict: stages return a dict or a result with ``to_dict()``."""
+    return data.to_dict() if hasattr(data, "to_dict") else dict(data)
+
+
 def run_demo(out_dir: str | Path = "out", *, quick: bool = False) -> DemoSummary:
     """Run every available stage into ``out_dir``; returns the summary (also in report.json)."""
     out_dir = Path(out_dir)
@@ -111,28 +120,21 @@ def run_demo(out_dir: str | Path = "out", *, quick: bool = False) -> DemoSummary
     summary = DemoSummary(out_dir)
     results: dict[str, Any] = {}
 
-    def optional(module: str) -> Callable[[Path, bool, dict], dict[str, Any] | None]:
-        fn = _optional_stage(module)
-        return (lambda d, q, r: fn(d, quick=q)) if fn is not None else (lambda d, q, r: None)
-
-    stages: list[tuple[str, Callable[[Path, bool, dict], dict[str, Any] | None]]] = [
-        ("calibration", optional("wheelloader.calibration")),
-        ("bucket", optional("wheelloader.bucket")),
+    stages: list[tuple[str, Callable[[Path, bool, dict], Any]]] = [
+        ("calibration", _calibration_stage),
+        ("bucket", lambda d, q, r: bucket.demo_stage(d, quick=q)),
         ("empirical", lambda d, q, r: empirical_stage(d, quick=q)),
-        ("dem", optional("wheelloader.dem")),
-        ("dem_mesh", optional("wheelloader.dem.mesh")),
+        ("dem", _dem_stage),
+        ("dem_mesh", _dem_mesh_stage),
         ("power", _power_stage),
     ]
     for name, fn in stages:
         t0 = time.perf_counter()
-        data = fn(out_dir, quick, results)
-        if data is None:
-            summary.stages[name] = {"status": "not built", "runtime_s": 0.0}
-        else:
-            results[name] = data
-            headline = data.pop("headline", "") or _headline(name, data)
-            summary.stages[name] = {"status": "done", "runtime_s": time.perf_counter() - t0,
-                                    "headline": headline, "result": data}
+        data = _as_dict(fn(out_dir, quick, results))
+        results[name] = data
+        headline = data.pop("headline", "") or _headline(name, data)
+        summary.stages[name] = {"status": "done", "runtime_s": time.perf_counter() - t0,
+                                "headline": headline, "result": data}
         # written after every stage so finished results survive a later failure
         (out_dir / "report.json").write_text(json.dumps(to_jsonable(summary.stages), indent=2))
     _write_markdown(summary)
