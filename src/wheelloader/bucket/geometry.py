@@ -30,9 +30,11 @@ from pydantic import ValidationInfo, field_validator
 from ..config import ConfigModel, quantity
 from ..constants import STEEL_DENSITY
 from ..errors import InputError
+from ..results import Result
 from ..validation import check_range
 
-__all__ = ["BucketDesign", "Bucket", "heap_volume", "fit_to_capacity", "STEEL_DENSITY"]
+__all__ = ["BucketDesign", "Bucket", "BucketSummary", "Capacity", "heap_volume", "fit_to_capacity",
+           "STEEL_DENSITY"]
 
 
 def _validated_before(info: ValidationInfo, *names: str) -> dict | None:
@@ -204,6 +206,20 @@ class Capacity:
     strike_length_m: float
     struck_area_m2: float
     side_plate_correction_m3: float
+
+
+@dataclass(frozen=True)
+class BucketSummary(Result):
+    """Key figures of a bucket: ISO 7546 struck and heaped capacity [m^3], strike length b [m],
+    inner width and floor length [m], steel-shell mass [kg] and its CG (x, z) in the body frame [m]."""
+
+    struck_capacity_m3: float
+    heaped_capacity_m3: float
+    strike_length_m: float
+    inner_width_m: float
+    floor_length_m: float
+    shell_mass_kg: float
+    shell_cg_xz_m: tuple[float, float]
 
 
 class Bucket:
@@ -471,18 +487,18 @@ class Bucket:
         self.mesh(resolution).export(path, file_type="stl")
         return path
 
-    def summary(self) -> dict[str, float]:
-        """Capacities [m^3], width [m], mass [kg] and CG [m] as a JSON-able dict."""
+    def summary(self) -> BucketSummary:
+        """Capacities [m^3], width [m], mass [kg] and CG [m]; ``.to_dict()`` for a plain dict."""
         cap = self.capacity
-        return {
-            "struck_capacity_m3": cap.struck_m3,
-            "heaped_capacity_m3": cap.heaped_m3,
-            "strike_length_m": cap.strike_length_m,
-            "inner_width_m": self.design.inner_width,
-            "floor_length_m": self.design.floor_length,
-            "shell_mass_kg": self.shell_mass,
-            "shell_cg_xz_m": self.shell_cg.tolist(),
-        }
+        return BucketSummary(
+            struck_capacity_m3=cap.struck_m3,
+            heaped_capacity_m3=cap.heaped_m3,
+            strike_length_m=cap.strike_length_m,
+            inner_width_m=self.design.inner_width,
+            floor_length_m=self.design.floor_length,
+            shell_mass_kg=self.shell_mass,
+            shell_cg_xz_m=tuple(self.shell_cg.tolist()),
+        )
 
 
 def _orient_outward(verts: np.ndarray, faces: np.ndarray) -> np.ndarray:

@@ -7,6 +7,7 @@ front-axle centre, x forward, z up (SI units throughout).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 from typing import Annotated
@@ -16,10 +17,10 @@ from pydantic import AfterValidator, Field, field_validator
 
 from ..config import ConfigModel, load_yaml, quantity
 from ..errors import InputError
-from .geometry import Bucket, BucketDesign
+from .geometry import Bucket, BucketDesign, BucketSummary
 from .linkage import GRAVITY, LinkageDesign, Pose, ZBarLinkage
 
-__all__ = ["VehicleSpec", "MachineConfig", "Machine", "load_machine", "BREAKOUT_OFFSET"]
+__all__ = ["VehicleSpec", "MachineConfig", "Machine", "MachineSummary", "load_machine", "BREAKOUT_OFFSET"]
 
 BREAKOUT_OFFSET = 0.100  # m behind the cutting-edge tip (SAE J732, ISO 14397-2)
 
@@ -74,6 +75,53 @@ class MachineConfig(ConfigModel):
     linkage: LinkageDesign
     provenance: dict[str, Annotated[str, AfterValidator(_provenance_word)]] = Field(
         default_factory=dict, description="field path -> 'source: ...' or 'designed'")
+
+
+@dataclass(frozen=True)
+class MachineSummary(BucketSummary):
+    """Everything ``wheelloader bucket show --json`` prints (SI, angles in degrees as named).
+
+    The bucket's figures (:class:`BucketSummary`), the rated capacity [m^3] and depth L1 [m],
+    the ratings of :meth:`Machine.ratings` (ISO 14397-2, SAE J732) and the vehicle figures
+    (masses [kg], wheelbase and axle/CG positions (x, z) in the machine frame [m], ratings given
+    by the manufacturer [N], [m], None where not given). ``to_dict()`` names ``class_name``
+    ``class``, as the JSON output always has.
+    """
+
+    class_name: str
+    description: str
+    spec_capacity_m3: float
+    bucket_depth_L1_m: float
+    hinge_pin_height_max_m: float
+    dump_clearance_m: float
+    dump_reach_m: float
+    dump_angle_max_deg: float
+    tilt_back_ground_deg: float
+    tilt_back_carry_deg: float
+    level_lift_deviation_deg: float
+    dig_floor_height_m: float
+    dig_bucket_angle_deg: float
+    breakout_force_tilt_N: float
+    breakout_force_lift_N: float
+    tipping_limited_breakout_N: float
+    lift_capacity_N: float
+    rated_load_kg: float
+    operating_weight_kg: float
+    wheelbase_m: float
+    tyre_size: str
+    tyre_rolling_radius_m: float
+    front_axle_xz_m: tuple[float, float]
+    rear_axle_xz_m: tuple[float, float]
+    cg_xz_m: tuple[float, float]
+    breakout_rating_N: float | None
+    dump_clearance_rating_m: float | None
+    lift_stroke_max_m: float
+    tilt_stroke_max_m: float
+
+    def to_dict(self) -> dict[str, object]:
+        """The summary as a plain, JSON-ready dict (``class`` first, then the bucket's figures)."""
+        data = super().to_dict()
+        return {"class": data.pop("class_name"), "description": data.pop("description"), **data}
 
 
 class Machine:
@@ -242,25 +290,21 @@ class Machine:
         """
         return dict(self._ratings)
 
-    def summary(self) -> dict[str, object]:
-        """Everything ``wheelloader bucket show --json`` prints (SI, angles in degrees)."""
-        out: dict[str, object] = {"class": self.name, "description": self.config.description}
-        out.update(self.bucket.summary())
-        out["spec_capacity_m3"] = self.vehicle.spec_capacity
-        out["bucket_depth_L1_m"] = self.bucket_depth
-        out.update(self.ratings())
+    def summary(self) -> MachineSummary:
+        """Everything ``wheelloader bucket show --json`` prints (SI, angles in degrees as named)."""
         v = self.vehicle
-        out.update({
-            "rated_load_kg": v.rated_load, "operating_weight_kg": v.operating_weight,
-            "wheelbase_m": v.wheelbase, "tyre_size": v.tyre_size,
-            "tyre_rolling_radius_m": v.tyre_rolling_radius,
-            "front_axle_xz_m": v.front_axle.tolist(), "rear_axle_xz_m": v.rear_axle.tolist(),
-            "cg_xz_m": list(v.cg), "breakout_rating_N": v.breakout_rating,
-            "dump_clearance_rating_m": v.dump_clearance_rating,
-            "lift_stroke_max_m": self.linkage.stroke_limits[0],
-            "tilt_stroke_max_m": self.linkage.stroke_limits[1],
-        })
-        return out
+        return MachineSummary(
+            class_name=self.name, description=self.config.description,
+            **vars(self.bucket.summary()),
+            spec_capacity_m3=v.spec_capacity, bucket_depth_L1_m=self.bucket_depth,
+            **self.ratings(),
+            rated_load_kg=v.rated_load, operating_weight_kg=v.operating_weight,
+            wheelbase_m=v.wheelbase, tyre_size=v.tyre_size, tyre_rolling_radius_m=v.tyre_rolling_radius,
+            front_axle_xz_m=tuple(v.front_axle.tolist()), rear_axle_xz_m=tuple(v.rear_axle.tolist()),
+            cg_xz_m=tuple(v.cg), breakout_rating_N=v.breakout_rating,
+            dump_clearance_rating_m=v.dump_clearance_rating,
+            lift_stroke_max_m=self.linkage.stroke_limits[0], tilt_stroke_max_m=self.linkage.stroke_limits[1],
+        )
 
 
 def load_machine(path: str | Path) -> Machine:

@@ -20,11 +20,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ..constants import STEEL_DENSITY
 from ..errors import InputError
 from ..validation import check_range
 from .geometry import heap_volume
 
-__all__ = ["mesh_capacity", "load_stl", "MAX_RAYS"]
+__all__ = ["mesh_capacity", "load_stl", "MAX_RAYS", "shell_mass"]
 
 MAX_RAYS = 20_000_000
 """Largest ray grid mesh_capacity casts (memory ~ 8 bytes per ray, plus per-triangle blocks)."""
@@ -113,3 +114,10 @@ def mesh_capacity(mesh, *, spacing: float = 0.01, inner_width: float | None = No
         inner_width = float(np.count_nonzero(mid > 0.5 * mid.max()) * hy) if mid.max() > 0 else 0.0
     return {"struck_capacity_m3": struck, "heaped_capacity_m3": struck + heap_volume(b, inner_width),
             "strike_length_m": b, "inner_width_m": inner_width, "spacing_m": spacing}
+
+
+def shell_mass(mesh, density: float = STEEL_DENSITY) -> float | None:
+    """Mass [kg] of a closed bucket mesh of solid plate: enclosed volume [m^3] times ``density``
+    [kg/m^3]; None if the mesh is not watertight (its volume is then undefined)."""
+    check_range("density", density, gt=0, unit="kg/m^3")
+    return float(abs(mesh.volume) * density) if mesh.is_watertight else None

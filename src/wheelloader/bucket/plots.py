@@ -10,7 +10,7 @@ from ..errors import InputError
 from .geometry import Bucket
 from .machine import Machine
 
-__all__ = ["plot_profile", "plot_linkage", "plot_envelope"]
+__all__ = ["plot_profile", "plot_linkage", "plot_envelope", "write_machine_figures"]
 
 
 def _figure():
@@ -127,3 +127,17 @@ def plot_envelope(machine: Machine, path: str | Path, n: int = 25) -> Path:
     ax.axhline(0.0, color="k", lw=0.8)
     title = f"{machine.name}: cutting-edge envelope"
     return _finish(plt, fig, ax, path, title, "x machine frame [m]", "z [m]")
+
+
+def write_machine_figures(machine: Machine, out_dir: str | Path) -> dict[str, str]:
+    """Profile, linkage and envelope PNGs and the bucket STL of ``machine`` under ``out_dir``;
+    returns their paths by kind (``profile_png``, ``mesh_stl``, ``linkage_png``, ``envelope_png``)."""
+    out_dir = Path(out_dir)
+    stem = machine.name
+    strokes = machine.standard_strokes()
+    return {
+        "profile_png": str(plot_profile(machine.bucket, out_dir / f"{stem}_profile.png", title=stem)),
+        "mesh_stl": str(machine.bucket.export_stl(out_dir / f"{stem}_bucket.stl")),
+        "linkage_png": str(plot_linkage(machine, strokes, out_dir / f"{stem}_linkage.png")),
+        "envelope_png": str(plot_envelope(machine, out_dir / f"{stem}_envelope.png")),
+    }

@@ -42,40 +42,31 @@ def show(
     if config_arg is not None and config is not None:
         raise InputError(field="LOADER.yaml/--config", value=str(config_arg), allowed="give the file once")
     machine = _machine(class_name, config_arg or config)
-    summary = machine.summary()
+    s = machine.summary()
+    files = {}
     if out is not None:
-        from ..bucket.plots import plot_envelope, plot_linkage, plot_profile
+        from ..bucket.plots import write_machine_figures
 
-        stem = machine.name
-        files = {
-            "profile_png": str(plot_profile(machine.bucket, out / f"{stem}_profile.png", title=stem)),
-            "mesh_stl": str(machine.bucket.export_stl(out / f"{stem}_bucket.stl")),
-            "linkage_png": str(plot_linkage(machine, machine.standard_strokes(),
-                                            out / f"{stem}_linkage.png")),
-            "envelope_png": str(plot_envelope(machine, out / f"{stem}_envelope.png")),
-        }
-        summary["files"] = files
+        files = write_machine_figures(machine, out)
     if json_out:
-        print_json(summary)
+        print_json({**s.to_dict(), **({"files": files} if files else {})})
         return
-    s = summary
     rows = [
-        ("struck capacity", f"{summary['struck_capacity_m3']:.3f} m3"),
-        ("heaped capacity", f"{s['heaped_capacity_m3']:.3f} m3 (spec {s['spec_capacity_m3']:.2f})"),
-        ("inner width B / depth L1", f"{s['inner_width_m']:.3f} m / {s['bucket_depth_L1_m']:.4f} m"),
-        ("shell mass", f"{summary['shell_mass_kg']:.0f} kg"),
-        ("breakout, tilt circuit", f"{summary['breakout_force_tilt_N'] / 1e3:.1f} kN"),
-        ("breakout, lift circuit", f"{summary['breakout_force_lift_N'] / 1e3:.1f} kN"),
-        ("tipping-limited breakout", f"{summary['tipping_limited_breakout_N'] / 1e3:.1f} kN"),
-        ("lift capacity", f"{summary['lift_capacity_N'] / 1e3:.1f} kN"),
-        ("hinge-pin height max", f"{summary['hinge_pin_height_max_m']:.3f} m"),
-        ("dump clearance / reach at 45 deg", f"{s['dump_clearance_m']:.3f} m / {s['dump_reach_m']:.3f} m"),
-        ("dump angle max", f"{summary['dump_angle_max_deg']:.1f} deg"),
-        ("tilt-back ground / carry", f"{s['tilt_back_ground_deg']:.1f} / {s['tilt_back_carry_deg']:.1f} deg"),
-        ("level-lift deviation", f"{summary['level_lift_deviation_deg']:.1f} deg"),
+        ("struck capacity", f"{s.struck_capacity_m3:.3f} m3"),
+        ("heaped capacity", f"{s.heaped_capacity_m3:.3f} m3 (spec {s.spec_capacity_m3:.2f})"),
+        ("inner width B / depth L1", f"{s.inner_width_m:.3f} m / {s.bucket_depth_L1_m:.4f} m"),
+        ("shell mass", f"{s.shell_mass_kg:.0f} kg"),
+        ("breakout, tilt circuit", f"{s.breakout_force_tilt_N / 1e3:.1f} kN"),
+        ("breakout, lift circuit", f"{s.breakout_force_lift_N / 1e3:.1f} kN"),
+        ("tipping-limited breakout", f"{s.tipping_limited_breakout_N / 1e3:.1f} kN"),
+        ("lift capacity", f"{s.lift_capacity_N / 1e3:.1f} kN"),
+        ("hinge-pin height max", f"{s.hinge_pin_height_max_m:.3f} m"),
+        ("dump clearance / reach at 45 deg", f"{s.dump_clearance_m:.3f} m / {s.dump_reach_m:.3f} m"),
+        ("dump angle max", f"{s.dump_angle_max_deg:.1f} deg"),
+        ("tilt-back ground / carry", f"{s.tilt_back_ground_deg:.1f} / {s.tilt_back_carry_deg:.1f} deg"),
+        ("level-lift deviation", f"{s.level_lift_deviation_deg:.1f} deg"),
     ]
-    for key, path in summary.get("files", {}).items():
-        rows.append((key, path))
+    rows += list(files.items())
     print_table(f"{machine.name}: bucket and working device", ["quantity", "value"], rows)
 
 
@@ -188,13 +179,13 @@ def capacity(
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
 ) -> None:
     """ISO 7546 struck and heaped capacity of a CAD bucket mesh (ray casting), and its mass."""
-    from ..bucket import load_stl, mesh_capacity
+    from ..bucket import load_stl, mesh_capacity, shell_mass
 
     check_range("--density", density, gt=0, unit="kg/m^3")
     mesh = load_stl(stl)
     out = mesh_capacity(mesh, spacing=spacing, inner_width=inner_width)
     out["watertight"] = bool(mesh.is_watertight)
-    out["shell_mass_kg"] = float(abs(mesh.volume) * density) if mesh.is_watertight else None
+    out["shell_mass_kg"] = shell_mass(mesh, density)
     out["stl"] = str(stl)
     if json_out:
         print_json(out)

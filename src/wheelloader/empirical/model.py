@@ -25,12 +25,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 
 from ..errors import InputError
+from ..results import Result
+from ..validation import check_range
 
 __all__ = [
     "G_FACTOR",
@@ -54,10 +56,7 @@ TEXTBOOK_K_SCALE = 100.0**DEPTH_EXPONENT * 100.0 * 9.8e-3 / G_FACTOR
 
 
 def _positive(name: str, value: float, unit: str) -> float:
-    value = float(value)
-    if not math.isfinite(value) or value <= 0.0:
-        raise InputError(field=name, value=value, allowed=f"must be a finite number > 0 {unit}".strip())
-    return value
+    return check_range(name, float(value), gt=0.0, unit=unit)
 
 
 def shovel_force(K: float, insertion_depth: float, bucket_width: float) -> float:
@@ -106,6 +105,7 @@ class Measurement:
 
     @property
     def has_insertion_depth(self) -> bool:
+        """True if the insertion depth L [m] was measured (given and finite)."""
         return self.insertion_depth is not None and math.isfinite(self.insertion_depth)
 
 
@@ -149,23 +149,25 @@ class CalibrationRow:
 
     @property
     def error_pct(self) -> float:
+        """Relative error of the calculated force [%]."""
         return 100.0 * (self.calculated - self.measured) / self.measured
 
 
-@dataclass
-class CalibrationResult:
-    """Output of :func:`calibrate`: the fitted model and the per-loader comparison."""
+@dataclass(frozen=True)
+class CalibrationResult(Result):
+    """Output of :func:`calibrate`: the fitted model and the per-loader comparison (forces [N])."""
 
     model: EmpiricalModel
-    rows: list[CalibrationRow] = field(default_factory=list)
+    rows: tuple[CalibrationRow, ...] = ()
     k_source: str = "fitted"
 
     @property
     def max_abs_error_pct(self) -> float:
+        """Largest relative error of the calculated forces [%]."""
         return max(abs(r.error_pct) for r in self.rows)
 
     def to_dict(self) -> dict:
-        """JSON-ready summary; forces in kN (report edge)."""
+        """The result as a plain, JSON-ready dict; forces in kN (report edge), depths in m."""
         return {
             "k": self.model.k,
             "K": self.model.K,
@@ -236,7 +238,7 @@ def calibrate(
     gw, fw = g * weight, force * weight
     K_value = float(gw @ fw / (gw @ gw))
     model = EmpiricalModel(k=k_value, K=K_value)
-    table = [
+    table = tuple(
         CalibrationRow(
             loader=m.loader,
             measured=m.shovel_force,
@@ -244,5 +246,5 @@ def calibrate(
             insertion_depth=model.insertion_depth(m.bucket_depth),
         )
         for m in rows
-    ]
+    )
     return CalibrationResult(model=model, rows=table, k_source=k_source)
