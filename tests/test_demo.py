@@ -10,7 +10,7 @@ from wheelloader.report import run_demo
 @pytest.mark.slow
 def test_demo_quick_runs_every_stage(tmp_path):
     summary = run_demo(tmp_path, quick=True)
-    assert {name: st["status"] for name, st in summary.stages.items()} == {
+    assert {name: st.status for name, st in summary.stages.items()} == {
         name: "done" for name in ("calibration", "bucket", "empirical", "dem", "dem_mesh", "power")}
     data = json.loads((tmp_path / "empirical.json").read_text())
     assert data["k"] == pytest.approx(1.013)  # the paper's k and K (Sec. 3)

@@ -25,12 +25,12 @@ def main(out: Path) -> None:
 
     # one scenario with the bundled (initial) motors, as a DataFrame
     df = simulate(vehicle, accelerate(vehicle, "full"), "load")
-    print(f"full-load acceleration: front torque share {df.attrs['summary']['front_torque_share']:.3f}")
+    print(f"full-load acceleration: front torque share {df.attrs['summary'].front_torque_share:.3f}")
     plot_run(df, out / "example_accelerate_full.png")
     sh = simulate(vehicle, shovel(vehicle, force), "equal", dt=0.02)
     plot_traction(sh, out / "example_shovel_equal.png")
-    print(f"shovel, equal split: max slip rear {sh.attrs['summary']['shovel_max_slip_rear']:.2f}, "
-          f"stalled {sh.attrs['summary']['stalled']}")
+    print(f"shovel, equal split: max slip rear {sh.attrs['summary'].shovel_max_slip_rear:.2f}, "
+          f"stalled {sh.attrs['summary'].stalled}")
 
     # power matching and the Table 3 form
     result = match_power(vehicle, shovel_force=force)

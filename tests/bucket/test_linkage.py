@@ -98,7 +98,9 @@ def test_power_balance_virtual_work(u1, u2, r1, r2, fx, fz, tau, bx):
                              payload_mass=payload, payload_point=tuple(M5.bucket.load_centroid))
     f = np.array([res["lift_force_N"], res["tilt_force_N"]])
     rates = np.array([r1, r2])
-    h = 1e-6
+    # central differences over strokes of h * rate: h = 1e-5 keeps the round-off of the pose
+    # (~1e-16 m per point, over displacements down to 1e-8 m) far below the 1e-6 tolerance
+    h = 1e-5
     s = np.array([pose.lift_stroke, pose.tilt_stroke])
     try:
         a, b = lk.solve(*(s + h * rates)), lk.solve(*(s - h * rates))

@@ -24,13 +24,13 @@ def test_quick_demo_with_a_shovel_force_beyond_the_traction_limit(tmp_path, vehi
     for name in ("accelerate_no_load.png", "accelerate_full_load.png", "traction_shovel.png",
                  "shovel_strategies.png", "efficiency_front_motor.png", "table3.csv", "summary.json"):
         assert (power / name).stat().st_size > 0
-    assert json.loads((power / "summary.json").read_text())["table3"] == s["table3"]
-    assert s["shovel_force_peak_N"] == pytest.approx(1.3 * limit)
+    assert json.loads((power / "summary.json").read_text())["table3"] == s.to_dict()["table3"]
+    assert s.shovel_force_peak_N == pytest.approx(1.3 * limit)
     # the given force cannot be pushed in: said in the notes, sized for the limit, the run stalls
-    assert s["notes"] and "exceeds" in s["notes"][0]
-    assert s["shovel"]["stalled"] is True
+    assert s.notes and "exceeds" in s.notes[0]
+    assert s.shovel["stalled"] is True
     for cond in ("no_load", "full_load"):
-        row = s["table3"][cond]
+        row = s.table3[cond]
         assert row["total_W"] == pytest.approx(2 * row["front_motor_W"] + 2 * row["rear_motor_W"], rel=1e-9)
-    assert s["table3"]["no_load"]["paper_total_W"] == 456e3
-    assert s["table3"]["full_load"]["paper_front_motor_W"] == 213e3
+    assert s.table3["no_load"]["paper_total_W"] == 456e3
+    assert s.table3["full_load"]["paper_front_motor_W"] == 213e3

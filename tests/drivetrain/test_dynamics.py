@@ -19,23 +19,23 @@ from wheelloader.drivetrain import (
 BALANCE_TOL = 1e-5
 
 
-def residual_share(bal: dict) -> float:
+def residual_share(bal) -> float:
     """|E_dc - sum of sinks| as a share of the electrical energy put in."""
-    return abs(bal["residual_J"]) / abs(bal["electrical_in_J"])
+    return abs(bal.residual_J) / abs(bal.electrical_in_J)
 
 
 @pytest.mark.parametrize("load", ["none", "full"])
 def test_energy_balance_of_the_acceleration_run(accel_runs, load):
     bal = energy_balance(accel_runs[load])
     assert residual_share(bal) < BALANCE_TOL
-    sinks = bal["sinks_J"]
+    sinks = bal.sinks_J
     # every term is physical: losses and dissipation positive, kinetic energy back to ~0 at standstill
     assert all(sinks[k] > 0 for k in ("rolling", "slip", "copper", "iron", "constant", "reducer", "inverter"))
-    assert abs(sinks["kinetic"]) < 1e-3 * bal["electrical_in_J"]
+    assert abs(sinks["kinetic"]) < 1e-3 * bal.electrical_in_J
     # the integrated DC energy agrees with a trapezoid of the sampled inverter powers
     df = accel_runs[load]
     p_dc = df[[f"inverter_dc_power_{w}_W" for w in WHEELS]].sum(axis=1)
-    assert np.trapezoid(p_dc, df["time_s"]) == pytest.approx(bal["electrical_in_J"], rel=1e-4)  # obs. 5e-6
+    assert np.trapezoid(p_dc, df["time_s"]) == pytest.approx(bal.electrical_in_J, rel=1e-4)  # obs. 5e-6
 
 
 def test_energy_balance_of_shoveling_includes_the_work_against_the_pile(shovel_runs):
@@ -44,7 +44,7 @@ def test_energy_balance_of_shoveling_includes_the_work_against_the_pile(shovel_r
         assert residual_share(bal) < BALANCE_TOL, name
         # independent check of the shovel work: trapezoid of F v over the output samples
         work = np.trapezoid(df["shovel_force_N"] * df["speed_m_s"], df["time_s"])
-        assert bal["sinks_J"]["shovel"] == pytest.approx(work, rel=1e-4), name  # observed < 6e-6
+        assert bal.sinks_J["shovel"] == pytest.approx(work, rel=1e-4), name  # observed < 6e-6
 
 
 @pytest.mark.parametrize("load", ["none", "full"])
@@ -68,9 +68,9 @@ def test_halving_the_time_step_changes_peak_powers_by_less_than_half_a_percent(v
     coarse = accel_runs["full"].attrs["summary"]
     fine = simulate(vehicle, accelerate(vehicle, "full"), "load", dt=0.025).attrs["summary"]
     for w in WHEELS:
-        a, b = coarse["peak_motor_power_W"][w], fine["peak_motor_power_W"][w]
+        a, b = coarse.peak_motor_power_W[w], fine.peak_motor_power_W[w]
         assert abs(a - b) / b < 5e-3, w
-    engine_c, engine_f = coarse["peak_engine_power_W"], fine["peak_engine_power_W"]
+    engine_c, engine_f = coarse.peak_engine_power_W, fine.peak_engine_power_W
     assert abs(engine_c - engine_f) / engine_f < 5e-3
 
 
@@ -81,11 +81,11 @@ def test_design_rule_emerges_from_axle_loads_at_peak_tractive_effort(vehicle, ac
     and the load transfer at the acceleration of the peak tractive effort."""
     df = accel_runs[load]
     s = df.attrs["summary"]
-    row = df.iloc[(df["time_s"] - s["time_of_peak_tractive_effort_s"]).abs().idxmin()]
+    row = df.iloc[(df["time_s"] - s.time_of_peak_tractive_effort_s).abs().idxmin()]
     payload = vehicle.rated_payload if load == "full" else 0.0
     statics = axle_loads(vehicle, payload=payload, acceleration=float(row["acceleration_m_s2"]))
-    assert s["front_torque_share"] == pytest.approx(statics.front_share, abs=5e-3)
-    assert low <= s["front_torque_share"] <= high
+    assert s.front_torque_share == pytest.approx(statics.front_share, abs=5e-3)
+    assert low <= s.front_torque_share <= high
 
 
 def test_equal_split_spins_the_lighter_rear_axle_where_the_load_split_does_not(vehicle, shovel_runs):
@@ -100,14 +100,14 @@ def test_equal_split_spins_the_lighter_rear_axle_where_the_load_split_does_not(v
     assert need / 2 > mu * ax.rear and need / 2 < mu * ax.front and need < mu * ax.total
     eq = shovel_runs["equal"].attrs["summary"]
     ld = shovel_runs["load"].attrs["summary"]
-    assert eq["shovel_max_slip_rear"] > 0.5 and eq["max_adhesion_use_rear"] > 0.99   # rear spins
-    assert eq["shovel_max_slip_front"] < 0.15
-    assert ld["shovel_max_slip_front"] < 0.2 and ld["shovel_max_slip_rear"] < 0.2
-    assert ld["shovel_slip_energy_J"] < 0.1 * eq["shovel_slip_energy_J"]
-    assert not ld["stalled"]
+    assert eq.shovel_max_slip_rear > 0.5 and eq.max_adhesion_use_rear > 0.99   # rear spins
+    assert eq.shovel_max_slip_front < 0.15
+    assert ld.shovel_max_slip_front < 0.2 and ld.shovel_max_slip_rear < 0.2
+    assert ld.shovel_slip_energy_J < 0.1 * eq.shovel_slip_energy_J
+    assert not ld.stalled
     # slip control caps the rear slip near its target band instead of letting it spin
     sc = shovel_runs["slip-control"].attrs["summary"]
-    assert sc["shovel_max_slip_rear"] < 0.15 + 0.10 + 0.02
+    assert sc.shovel_max_slip_rear < 0.15 + 0.10 + 0.02
 
 
 def test_loader_stalls_on_gravel_when_the_pile_needs_more_than_the_traction_limit(vehicle):
@@ -117,11 +117,11 @@ def test_loader_stalls_on_gravel_when_the_pile_needs_more_than_the_traction_limi
     ax = axle_loads(vehicle, payload=vehicle.rated_payload, shovel_horizontal=force, payload_inertial=False)
     assert force > gravel.traction.mu_max * ax.total       # statics: cannot be pushed in
     s = simulate(vehicle, sc, "load", dt=0.05).attrs["summary"]
-    assert s["stalled"]
+    assert s.stalled
     # held by the pile at creep speed (below the pile-reaction regularisation speed) for seconds
-    assert s["stalled_time_s"] > 5.0
-    assert s["insertion_time_s"] > 3 * simulate(vehicle, shovel(vehicle), "load", dt=0.05).attrs[
-        "summary"]["insertion_time_s"]
+    assert s.stalled_time_s > 5.0
+    assert s.insertion_time_s > 3 * simulate(vehicle, shovel(vehicle), "load", dt=0.05).attrs[
+        "summary"].insertion_time_s
 
 
 def test_dc_bus_power_limit_is_enforced_and_the_shortfall_reported(vehicle):
@@ -154,7 +154,7 @@ def test_scenarios_by_name(vehicle):
     from wheelloader.errors import InputError
 
     df = simulate(vehicle, "accelerate-none", "equal", dt=0.1)
-    assert df.attrs["summary"]["front_torque_share"] == pytest.approx(0.5, abs=1e-9)
+    assert df.attrs["summary"].front_torque_share == pytest.approx(0.5, abs=1e-9)
     with pytest.raises(InputError, match="scenario"):
         simulate(vehicle, "drift", "equal")
 
@@ -165,9 +165,9 @@ def test_shovel_peaks_converge_and_radau_agrees_with_bdf(vehicle, shovel_runs):
     coarse = shovel_runs["load"].attrs["summary"]
     fine = simulate(vehicle, shovel(vehicle), "load", dt=0.01).attrs["summary"]
     for w in WHEELS:
-        a, b = coarse["peak_motor_power_W"][w], fine["peak_motor_power_W"][w]
+        a, b = coarse.peak_motor_power_W[w], fine.peak_motor_power_W[w]
         assert abs(a - b) / b < 5e-3, w
-    slip_c, slip_f = coarse["shovel_slip_energy_J"], fine["shovel_slip_energy_J"]
+    slip_c, slip_f = coarse.shovel_slip_energy_J, fine.shovel_slip_energy_J
     assert abs(slip_c - slip_f) / slip_f < 5e-3
     # an independent stiff integrator (implicit Runge-Kutta) gives the same answer
     method = dyn._METHOD
@@ -177,8 +177,8 @@ def test_shovel_peaks_converge_and_radau_agrees_with_bdf(vehicle, shovel_runs):
     finally:
         dyn._METHOD = method
     for w in WHEELS:
-        assert radau["peak_motor_power_W"][w] == pytest.approx(coarse["peak_motor_power_W"][w], rel=1e-4)
-    assert radau["insertion_time_s"] == pytest.approx(coarse["insertion_time_s"], rel=1e-4)
+        assert radau.peak_motor_power_W[w] == pytest.approx(coarse.peak_motor_power_W[w], rel=1e-4)
+    assert radau.insertion_time_s == pytest.approx(coarse.insertion_time_s, rel=1e-4)
 
 
 def test_time_history_on_gravel_stalls_and_on_rock_does_not(vehicle):
@@ -195,8 +195,8 @@ def test_time_history_on_gravel_stalls_and_on_rock_does_not(vehicle):
     assert 6.5e5 + 0.0275 * ax.total < 0.8 * load_ground("broken_rock").traction.mu_max * ax.total
     on_gravel = simulate(vehicle, shovel(vehicle, force, ground="gravel"), "load", dt=0.05).attrs["summary"]
     on_rock = simulate(vehicle, shovel(vehicle, force), "load", dt=0.05).attrs["summary"]
-    assert on_gravel["stalled"] and not on_rock["stalled"]
-    assert on_gravel["insertion_m"] < on_rock["insertion_m"]
+    assert on_gravel.stalled and not on_rock.stalled
+    assert on_gravel.insertion_m < on_rock.insertion_m
 
 
 def test_uphill_run_books_the_potential_energy(vehicle):
@@ -213,7 +213,7 @@ def test_uphill_run_books_the_potential_energy(vehicle):
     distance = df["position_m"].iloc[-1] - df["position_m"].iloc[0]
     assert distance > 50.0
     expected = vehicle.loaded_mass * 9.81 * math.sin(theta) * distance
-    assert bal["sinks_J"]["grade"] == pytest.approx(expected, rel=1e-6)
+    assert bal.sinks_J["grade"] == pytest.approx(expected, rel=1e-6)
     assert abs(df.loc[df.time_s < 10.0, "speed_m_s"]).max() < 1e-3   # held on the slope
 
 
@@ -256,4 +256,4 @@ def test_shovel_uphill_books_the_weight_of_the_scooped_fill(vehicle):
     mass = vehicle.empty_mass + df["bucket_fill_kg"]
     expected = 9.81 * math.sin(theta) * np.trapezoid(mass * df["speed_m_s"], df["time_s"])
     assert df["bucket_fill_kg"].iloc[-1] == pytest.approx(vehicle.rated_payload, rel=1e-9)
-    assert bal["sinks_J"]["grade"] == pytest.approx(expected, rel=1e-4)
+    assert bal.sinks_J["grade"] == pytest.approx(expected, rel=1e-4)

@@ -22,7 +22,7 @@ def test_optimal_shovel_split_is_the_axle_load_split(vehicle):
     r = size_motors(vehicle)
     force = ShovelForce.empirical(vehicle).peak
     ax = axle_loads(vehicle, payload=vehicle.rated_payload, shovel_horizontal=force, payload_inertial=False)
-    assert r["shovel_front_share"] == pytest.approx(ax.front_share, abs=2e-3)
+    assert r.shovel_front_share == pytest.approx(ax.front_share, abs=2e-3)
 
 
 def test_ratings_are_set_by_the_binding_requirements(vehicle, matched):

@@ -1,4 +1,4 @@
-"""``wheelloader power``: electric drivetrain scenarios and power matching (issue 5)."""
+"""``wheelloader power``: electric drivetrain scenarios and power matching."""
 
 from __future__ import annotations
 
@@ -158,22 +158,14 @@ def match(
     """Match front and rear motor ratings, ratio and split; Table 3 of the paper in the same form."""
     from ..drivetrain import load_vehicle
     from ..drivetrain.matching import MatchRequirements, match_power
+    from ..drivetrain.reports import match_report
 
     veh = load_vehicle(vehicle)
     history = _force(force, veh, peak_force_kN) if (force is not None or peak_force_kN is not None) else None
     req = MatchRequirements(allowed_slip=allowed_slip)
     result = match_power(veh, req, dt=dt, pareto=pareto, shovel_force=history)
-    table = {}
-    for cond in ("no_load", "full_load"):
-        row = result.table3[cond]
-        table[cond] = {"total_kW": row["total_W"] / 1e3,
-                       "front_motor_kW": {k: v / 1e3 for k, v in row["front_motor_W"].items()},
-                       "rear_motor_kW": {k: v / 1e3 for k, v in row["rear_motor_W"].items()},
-                       "front_torque_share": row["front_torque_share"]}
-    report = {**table, "ratings": result.ratings, "shares": result.shares, "shovel": result.shovel,
-              "requirements": result.requirements, "pareto": result.pareto,
-              "paper_table3_kW": {"no_load": {"total_kW": 456, "front_motor_kW": 114, "rear_motor_kW": 114},
-                                  "full_load": {"total_kW": 576, "front_motor_kW": 213, "rear_motor_kW": 71}}}
+    report = match_report(result)
+    table = {cond: report[cond] for cond in ("no_load", "full_load")}
     if plot is not None:
         from ..drivetrain.plots import plot_pareto, plot_run, plot_traction
 

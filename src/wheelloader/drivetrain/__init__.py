@@ -8,15 +8,16 @@ from .components import DieselEngine, Generator, Inverter, PumpMotor, Reducer, T
 from .dynamics import ENERGY_TERMS, WHEELS, energy_balance, simulate, simulate_wheel, summarize
 from .scenarios import Phase, Scenario, ShovelForce, accelerate, shovel, v_cycle
 from .strategies import STRATEGY_NAMES, Strategy, make_strategy
+from .summary import EnergyBalance, RunSummary
 from .tyre import Ground, TractionCurve, Tyre, regularised_slip
 from .vehicle import GRAVITY, AxleLoads, Vehicle, axle_loads, ground_names, load_ground, load_vehicle
 
 __all__ = [
-    "AxleLoads", "DieselEngine", "ENERGY_TERMS", "GRAVITY", "Generator", "Ground", "Inverter", "Phase",
-    "PumpMotor", "Reducer", "STRATEGY_NAMES", "Scenario", "ShovelForce", "Strategy", "TractionCurve",
-    "TractionMotor", "Tyre", "Vehicle", "WHEELS", "accelerate", "axle_loads", "energy_balance",
-    "ground_names", "load_ground", "load_vehicle", "make_strategy", "regularised_slip", "shovel",
-    "simulate", "simulate_wheel", "summarize", "v_cycle",
+    "AxleLoads", "DieselEngine", "ENERGY_TERMS", "EnergyBalance", "GRAVITY", "Generator", "Ground",
+    "Inverter", "Phase", "PumpMotor", "Reducer", "RunSummary", "STRATEGY_NAMES", "Scenario",
+    "ShovelForce", "Strategy", "TractionCurve", "TractionMotor", "Tyre", "Vehicle", "WHEELS",
+    "accelerate", "axle_loads", "energy_balance", "ground_names", "load_ground", "load_vehicle",
+    "make_strategy", "regularised_slip", "shovel", "simulate", "simulate_wheel", "summarize", "v_cycle",
 ]
 
 
@@ -27,8 +28,10 @@ def match_power(*args, **kwargs):
     return _match_power(*args, **kwargs)
 
 
-def demo_stage(out_dir, quick: bool = False, shovel_force_N: float | None = None) -> dict:
-    """Drivetrain demo stage; see :func:`wheelloader.drivetrain.demo.demo_stage`."""
+def demo_stage(out_dir, quick: bool = False, shovel_force_N: float | None = None):
+    """Drivetrain demo stage (files under ``out_dir/power/``, the peak shovel force
+    ``shovel_force_N`` [N]); returns a :class:`~wheelloader.drivetrain.demo.PowerDemoResult`.
+    See :func:`wheelloader.drivetrain.demo.demo_stage`."""
     from .demo import demo_stage as _demo_stage
 
     return _demo_stage(out_dir, quick=quick, shovel_force_N=shovel_force_N)

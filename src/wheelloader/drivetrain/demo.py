@@ -4,27 +4,54 @@ from __future__ import annotations
 
 import json
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
-from ..results import to_jsonable
+from ..results import Result
 from .matching import PAPER_TABLE3, MatchRequirements, match_power, max_feasible_shovel_force
 from .plots import plot_efficiency_map, plot_pareto, plot_run, plot_strategies, plot_traction
 from .reports import shovel_report, strategy_comparison
 from .scenarios import ShovelForce
 from .vehicle import load_vehicle
 
-__all__ = ["demo_stage"]
+__all__ = ["PowerDemoResult", "demo_stage"]
 
 
-def demo_stage(out_dir: Path, quick: bool = False, shovel_force_N: float | None = None) -> dict:
+@dataclass(frozen=True)
+class PowerDemoResult(Result):
+    """What the drivetrain stage of the demo found (SI).
+
+    ``table3``: per condition (no_load, full_load) the model's total and per-motor peak powers
+    [W] and front torque share [-] beside the paper's; ``paper_table3``: the paper's Table 3 and
+    field-test values; ``ratings``, ``shares``, ``pareto``: as :class:`~.matching.MatchResult`;
+    ``shovel``: the shovel run's report (:func:`~.reports.shovel_report`); the peak shovel force
+    simulated and the largest the tyres can take [N]; ``notes``; ``strategies``: the shovel run
+    per torque strategy; ``files`` written; ``runtime_s`` [s].
+    """
+
+    table3: dict
+    paper_table3: dict
+    ratings: dict
+    shares: dict
+    shovel: dict
+    shovel_force_peak_N: float
+    max_feasible_shovel_force_N: float
+    notes: tuple[str, ...]
+    strategies: dict
+    pareto: list
+    files: tuple[str, ...]
+    runtime_s: float
+
+
+def demo_stage(out_dir: Path, quick: bool = False, shovel_force_N: float | None = None) -> PowerDemoResult:
     """Match the 35 t EWL's motors and write plots and the Table-3 comparison under ``out_dir/power/``.
 
     Runs first-gear acceleration with no load and full load, the shovel scenario against
     the peak shovel force ``shovel_force_N`` [N] (default: the empirical Eq. (1) for the
     35 t bucket; a given value rescales that force-vs-insertion profile), the four
-    torque strategies side by side, and :func:`~.matching.match_power`. Returns a
-    JSON-able dict with the model's Table 3 (W) next to the paper's.
+    torque strategies side by side, and :func:`~.matching.match_power`. Returns the
+    model's Table 3 [W] next to the paper's; ``summary.json`` holds its ``to_dict()``.
     """
     t_start = time.perf_counter()
     out = Path(out_dir) / "power"
@@ -90,20 +117,19 @@ def demo_stage(out_dir: Path, quick: bool = False, shovel_force_N: float | None 
     table_path = out / "table3.csv"
     table_path.write_text("\n".join(rows) + "\n", encoding="utf-8")
     files.append(table_path)
-    summary = {
-        "table3": table3,
-        "paper_table3": PAPER_TABLE3,
-        "ratings": result.ratings,
-        "shares": result.shares,
-        "shovel": shovel_report(shovel_given.attrs["summary"]),
-        "shovel_force_peak_N": force.peak,
-        "max_feasible_shovel_force_N": limit,
-        "notes": notes,
-        "strategies": strategies,
-        "pareto": result.pareto,
-        "files": [str(f) for f in files],
-        "runtime_s": time.perf_counter() - t_start,
-    }
-    summary = to_jsonable(summary)
-    (out / "summary.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
+    summary = PowerDemoResult(
+        table3=table3,
+        paper_table3=PAPER_TABLE3,
+        ratings=result.ratings,
+        shares=result.shares,
+        shovel=shovel_report(shovel_given.attrs["summary"]),
+        shovel_force_peak_N=force.peak,
+        max_feasible_shovel_force_N=limit,
+        notes=tuple(notes),
+        strategies=strategies,
+        pareto=result.pareto,
+        files=tuple(str(f) for f in files),
+        runtime_s=time.perf_counter() - t_start,
+    )
+    (out / "summary.json").write_text(json.dumps(summary.to_dict(), indent=2), encoding="utf-8")
     return summary

@@ -41,15 +41,13 @@ from ..validation import check_range
 from .components import torque_envelope
 from .scenarios import Phase, Scenario
 from .strategies import Strategy, StrategyContext, make_strategy
+from .summary import ENERGY_TERMS, WHEELS, RunSummary, energy_balance, peak, summarize
 from .tyre import Ground, regularised_slip
 from .vehicle import GRAVITY, Vehicle, axle_loads
 
 __all__ = ["simulate", "simulate_wheel", "peak", "named_scenario", "SCENARIO_NAMES", "WHEELS", "ENERGY_TERMS",
-           "energy_balance", "summarize"]
+           "energy_balance", "summarize", "RunSummary"]
 
-WHEELS = ("fl", "fr", "rl", "rr")
-ENERGY_TERMS = ("dc_traction", "rolling", "slip", "shovel", "grade", "copper", "iron", "constant",
-                "reducer", "inverter", "pump", "generator_out", "resistor", "shortfall")
 _N_DYN = 7
 _USE_SPARSITY = True   # finite-difference Jacobian only over the 7 dynamic states
 _METHOD = "BDF"        # stiff, variable-order; Radau gives the same results, ~2x slower
@@ -321,8 +319,8 @@ def simulate(vehicle: Vehicle, scenario: Scenario | str, strategy: Strategy | st
     ``motor_mech_power_<w>_W``, ``motor_elec_power_<w>_W`` (w in fl, fr, rl, rr), ``bus_power_W``,
     ``loss_copper_W``, ``loss_iron_W``, ``loss_constant_W``, ``loss_reducer_W``,
     ``loss_inverter_W``, ``slip_power_W``, the traction demand and limit per axle, and the
-    running energies ``E_<term>_J`` and ``E_kinetic_J``. ``df.attrs["summary"]`` holds
-    :func:`summarize`.
+    running energies ``E_<term>_J`` and ``E_kinetic_J``. ``df.attrs["summary"]`` holds the
+    :class:`~.summary.RunSummary` of :func:`summarize`.
     """
     if isinstance(strategy, str):
         strategy = make_strategy(strategy)
@@ -391,107 +389,6 @@ def simulate(vehicle: Vehicle, scenario: Scenario | str, strategy: Strategy | st
     out.attrs["scenario"] = scenario.name
     out.attrs["strategy"] = strategy.display_name
     out.attrs["summary"] = summarize(out, vehicle)
-    return out
-
-
-def energy_balance(df: pd.DataFrame) -> dict:
-    """Energy terms [J] of the run and the relative balance error.
-
-    error = |E_dc - (dKE + grade + rolling + slip + shovel + losses)| / (sum of |terms|).
-    dKE sums the kinetic-energy change of each phase (the mass changes between phases at
-    standstill when the bucket is filled or dumped).
-    """
-    last = df.iloc[-1]
-    dke = sum(p["ke_end_J"] - p["ke_start_J"] for p in df.attrs.get("phases", []))
-    terms = {name: float(last[f"E_{name}_J"]) for name in ENERGY_TERMS}
-    sinks = {"kinetic": dke, "grade": terms["grade"], "rolling": terms["rolling"], "slip": terms["slip"],
-             "shovel": terms["shovel"], "copper": terms["copper"], "iron": terms["iron"],
-             "constant": terms["constant"], "reducer": terms["reducer"], "inverter": terms["inverter"]}
-    lhs = terms["dc_traction"]
-    rhs = sum(sinks.values())
-    scale = abs(lhs) + sum(abs(x) for x in sinks.values())
-    return {"electrical_in_J": lhs, "sinks_J": sinks, "residual_J": lhs - rhs,
-            "relative_error": abs(lhs - rhs) / scale if scale > 0 else 0.0}
-
-
-def peak(values: pd.Series | np.ndarray) -> float:
-    """Maximum of a sampled signal, refined by a parabola through the largest sample and its
-    neighbours (so that a peak between two output samples is not under-read)."""
-    y = np.asarray(values, dtype=float)
-    j = int(np.argmax(y))
-    if 0 < j < y.size - 1:
-        y0, y1, y2 = y[j - 1], y[j], y[j + 1]
-        curv = y0 - 2.0 * y1 + y2
-        if curv < 0.0:
-            return float(y1 - 0.125 * (y2 - y0) ** 2 / curv)
-    return float(y[j])
-
-
-def summarize(df: pd.DataFrame, vehicle: Vehicle) -> dict:
-    """Key numbers of a run (SI): peaks per motor, slips, shares, energies, stall flag."""
-    tot = df[[f"wheel_torque_{w}_Nm" for w in WHEELS]].sum(axis=1)
-    i_pk = int(tot.idxmax())
-    share = float(df.loc[i_pk, "front_torque_share"])
-    out: dict = {
-        "front_torque_share": share,
-        "peak_tractive_force_N": float(tot.max()) / vehicle.tyre.rolling_radius,
-        "time_of_peak_tractive_effort_s": float(df.loc[i_pk, "time_s"]),
-        "peak_motor_power_W": {w: peak(df[f"motor_mech_power_{w}_W"]) for w in WHEELS},
-        "peak_motor_elec_power_W": {w: peak(df[f"motor_elec_power_{w}_W"]) for w in WHEELS},
-        "peak_motor_torque_Nm": {w: peak(df[f"motor_torque_{w}_Nm"].abs()) for w in WHEELS},
-        "max_slip_front": float(df[["slip_fl", "slip_fr"]].abs().max().max()),
-        "max_slip_rear": float(df[["slip_rl", "slip_rr"]].abs().max().max()),
-        "peak_total_motor_power_W": peak(df[[f"motor_mech_power_{w}_W" for w in WHEELS]].sum(axis=1)),
-        "peak_bus_power_W": peak(df["bus_power_W"]),
-        "peak_engine_power_W": peak(df["engine_power_W"]),
-        "mean_engine_power_W": float(np.trapezoid(df["engine_power_W"], df["time_s"])
-                                     / max(df["time_s"].iloc[-1] - df["time_s"].iloc[0], 1e-12)),
-        "slip_energy_J": float(df["E_slip_J"].iloc[-1]),
-        "shortfall_energy_J": float(df["E_shortfall_J"].iloc[-1]),
-        "max_shortfall_W": float(df["shortfall_W"].max()),
-        "duration_s": float(df["time_s"].iloc[-1] - df["time_s"].iloc[0]),
-    }
-    bal = energy_balance(df)
-    out["energy_balance_error"] = bal["relative_error"]
-    out["energy_terms_J"] = {"electrical_in": bal["electrical_in_J"], **bal["sinks_J"]}
-    # shovel phases: insertion reached? stall?
-    shovel_phases = [p for p in df.attrs.get("phases", []) if p.get("shovel")]
-    if shovel_phases:
-        p = shovel_phases[0]
-        sel = df["phase"] == p["name"]
-        ins = float(df.loc[sel, "insertion_m"].max())
-        target = p["target_insertion_m"]
-        seg = df.loc[sel]
-        # stalled: for at least 1 s the loader could not mobilise the pile's resistance (it was held
-        # at creep speed, below the regularisation speed of the pile reaction) or the insertion ended short
-        held = ((seg["shovel_force_N"] < 0.95 * seg["shovel_force_available_N"])
-                & (seg["speed_m_s"] < 0.05)).to_numpy()
-        t_seg = seg["time_s"].to_numpy()
-        longest, start = 0.0, None
-        for j, flag in enumerate(held):
-            if flag and start is None:
-                start = t_seg[j]
-            if start is not None:
-                longest = max(longest, t_seg[j] - start)
-                if not flag:
-                    start = None
-        reached = target is not None and ins >= target - 1e-6
-        out["insertion_m"] = ins
-        out["target_insertion_m"] = target
-        out["stalled_time_s"] = float(longest)
-        # (a time history has no target depth: there, being held by the pile at its end also counts)
-        out["stalled"] = bool(longest >= 1.0 or bool(held[-1]) or (target is not None and not reached))
-        out["peak_shovel_force_N"] = float(seg["shovel_force_N"].max())
-        out["insertion_time_s"] = float(p["duration_s"])
-        slip_f = seg[["slip_fl", "slip_fr"]].abs().max(axis=1)
-        slip_r = seg[["slip_rl", "slip_rr"]].abs().max(axis=1)
-        out["shovel_max_slip_front"] = float(slip_f.max())
-        out["shovel_max_slip_rear"] = float(slip_r.max())
-        out["shovel_slip_energy_J"] = float(seg["E_slip_J"].iloc[-1] - seg["E_slip_J"].iloc[0])
-        util_f = seg["tractive_force_front_N"] / seg["traction_limit_front_N"]
-        util_r = seg["tractive_force_rear_N"] / seg["traction_limit_rear_N"]
-        out["max_adhesion_use_front"] = float(util_f.max())
-        out["max_adhesion_use_rear"] = float(util_r.max())
     return out
 
 

@@ -1,4 +1,4 @@
-"""Power matching of the four wheel motors (issue 5, paper section 6 / Table 3).
+"""Power matching of the four wheel motors (the paper's section 6 and Table 3).
 
 Decision variables: front and rear motor peak torque T_f, T_r [N m] and rated power
 P_f, P_r [W], the reduction ratio i (if free) and the front-axle share phi of the
@@ -31,14 +31,16 @@ import numpy as np
 from scipy.optimize import minimize
 
 from ..errors import InputError, SimulationError
+from ..results import Result
 from ..validation import check_range
 from .dynamics import simulate
 from .scenarios import ShovelForce, accelerate, shovel
 from .strategies import Strategy
+from .summary import RunSummary
 from .vehicle import GRAVITY, Vehicle, axle_loads
 
-__all__ = ["MatchRequirements", "MatchResult", "size_motors", "pareto_front", "match_power", "PAPER_TABLE3",
-           "max_feasible_shovel_force"]
+__all__ = ["MatchRequirements", "MatchResult", "MotorSizing", "size_motors", "pareto_front", "match_power",
+           "PAPER_TABLE3", "max_feasible_shovel_force"]
 
 PAPER_TABLE3 = {
     "no_load": {"total_W": 456e3, "front_motor_W": 114e3, "rear_motor_W": 114e3},
@@ -46,7 +48,9 @@ PAPER_TABLE3 = {
     "field_test": {"no_load_motor_W": 112.7e3, "full_load_front_motor_W": 211.4e3,
                    "full_load_rear_motor_W": 72.1e3, "peak_motor_torque_Nm": 3500.0},
 }
-"""The paper's Table 3 and field-test values (PAPER.md section 6), for comparison only."""
+"""Table 3 and the field-test values of the paper (Research on Shovel-Force Prediction and
+Power-Matching Optimization of a Large-Tonnage Electric Wheel Loader, Applied Sciences 2024,
+section 6) in W and N m, for comparison only."""
 
 
 @dataclass(frozen=True)
@@ -78,9 +82,43 @@ class MatchRequirements:
         check_range("slip_weight", self.slip_weight, ge=0)
 
 
-@dataclass
-class MatchResult:
-    """Chosen ratings and the simulated Table 3 (see :func:`match_power`)."""
+@dataclass(frozen=True)
+class MotorSizing(Result):
+    """Optimised ratings of :func:`size_motors` (no simulation; SI).
+
+    Peak torque [N m] and rated power [W] of a front and a rear motor, the reduction ratio [-],
+    the optimised front share of the shovel effort and the front axle-load share there [-],
+    the installed power of the four motors [W], the slip power at the shovel peak [W], the
+    front share per acceleration case [-], and ``requirements``: the forces [N] the sizing
+    answered (shovel force and its traction, the traction limit, the grade force, the
+    acceleration force per case) and the largest ratio for the top speed [-].
+    """
+
+    front_motor_peak_torque_Nm: float
+    rear_motor_peak_torque_Nm: float
+    front_motor_rated_power_W: float
+    rear_motor_rated_power_W: float
+    reduction_ratio: float
+    shovel_front_share: float
+    shovel_load_share: float
+    installed_power_W: float
+    shovel_slip_power_W: float
+    acceleration_load_share: dict[str, float]
+    requirements: dict
+
+
+@dataclass(frozen=True)
+class MatchResult(Result):
+    """Chosen ratings and the simulated Table 3 (see :func:`match_power`; SI).
+
+    ``ratings``: peak torque [N m] and rated power [W] per motor, ratio, installed power [W],
+    shovel front share; ``requirements``: as :attr:`MotorSizing.requirements`; ``table3``: per
+    condition the total and per-motor peak powers [W]; ``shares``: front torque shares [-];
+    ``shovel``: the shovel run's stall flag, slips, slip energy [J], insertion time [s] and
+    peak force [N]; ``pareto``: :func:`pareto_front` points if asked. ``vehicle`` (the matched
+    machine) and ``runs`` (time histories) stay out of ``to_dict()``, which adds the paper's
+    :data:`PAPER_TABLE3`.
+    """
 
     ratings: dict
     requirements: dict
@@ -91,11 +129,11 @@ class MatchResult:
     vehicle: Vehicle | None = None
     runs: dict = field(default_factory=dict)
 
+    _dict_exclude = ("vehicle", "runs")
+
     def to_dict(self) -> dict:
-        """JSON-ready summary (SI units)."""
-        return {"ratings": self.ratings, "requirements": self.requirements, "table3": self.table3,
-                "shares": self.shares, "shovel": self.shovel, "pareto": self.pareto,
-                "paper_table3": PAPER_TABLE3}
+        """The result as a plain, JSON-ready dict (SI), with the paper's Table 3 beside it."""
+        return {**super().to_dict(), "paper_table3": PAPER_TABLE3}
 
 
 class _Case:
@@ -148,7 +186,7 @@ class _Case:
         return total
 
 
-def size_motors(vehicle: Vehicle, req: MatchRequirements | None = None) -> dict:
+def size_motors(vehicle: Vehicle, req: MatchRequirements | None = None) -> MotorSizing:
     """Optimise the ratings for ``req`` (no simulation); returns ratings, shares and the objective."""
     req = req or MatchRequirements()
     c = _Case(vehicle, req)
@@ -222,20 +260,20 @@ def size_motors(vehicle: Vehicle, req: MatchRequirements | None = None) -> dict:
     if best is None:
         raise SimulationError(f"power matching did not converge: {res.message}")
     Tf, Tr, Pf, Pr, phi, i = (float(x) for x in unpack(best.x))
-    return {
-        "front_motor_peak_torque_Nm": Tf, "rear_motor_peak_torque_Nm": Tr,
-        "front_motor_rated_power_W": Pf, "rear_motor_rated_power_W": Pr,
-        "reduction_ratio": i, "shovel_front_share": phi,
-        "shovel_load_share": c.N_sh[0] / sum(c.N_sh),
-        "installed_power_W": 2 * Pf + 2 * Pr,
-        "shovel_slip_power_W": c.slip_power(phi),
-        "acceleration_load_share": {k: val["share"] for k, val in c.acc.items()},
-        "requirements": {"shovel_force_N": c.F_shovel, "shovel_traction_N": c.F_sh_req,
-                         "traction_limit_N": c.mu_allow * sum(c.N_sh),
-                         "grade_force_N": c.F_grade,
-                         "acceleration_force_N": {k: val["force"] for k, val in c.acc.items()},
-                         "ratio_max_for_top_speed": i_top},
-    }
+    return MotorSizing(
+        front_motor_peak_torque_Nm=Tf, rear_motor_peak_torque_Nm=Tr,
+        front_motor_rated_power_W=Pf, rear_motor_rated_power_W=Pr,
+        reduction_ratio=i, shovel_front_share=phi,
+        shovel_load_share=c.N_sh[0] / sum(c.N_sh),
+        installed_power_W=2 * Pf + 2 * Pr,
+        shovel_slip_power_W=c.slip_power(phi),
+        acceleration_load_share={k: val["share"] for k, val in c.acc.items()},
+        requirements={"shovel_force_N": c.F_shovel, "shovel_traction_N": c.F_sh_req,
+                      "traction_limit_N": c.mu_allow * sum(c.N_sh),
+                      "grade_force_N": c.F_grade,
+                      "acceleration_force_N": {k: val["force"] for k, val in c.acc.items()},
+                      "ratio_max_for_top_speed": i_top},
+    )
 
 
 def max_feasible_shovel_force(vehicle: Vehicle, req: MatchRequirements | None = None) -> float:
@@ -267,18 +305,18 @@ def pareto_front(vehicle: Vehicle, req: MatchRequirements | None = None,
     out = []
     for w in weights:
         r = size_motors(vehicle, replace(req, slip_weight=w))
-        out.append({"slip_weight": w, "installed_power_W": r["installed_power_W"],
-                    "slip_power_W": r["shovel_slip_power_W"], "front_share": r["shovel_front_share"]})
+        out.append({"slip_weight": w, "installed_power_W": r.installed_power_W,
+                    "slip_power_W": r.shovel_slip_power_W, "front_share": r.shovel_front_share})
     return out
 
 
-def _table_row(summary: dict) -> dict:
-    p = summary["peak_motor_power_W"]
+def _table_row(summary: RunSummary) -> dict:
+    p = summary.peak_motor_power_W
     return {"total_W": sum(p.values()), "front_motor_W": {"left": p["fl"], "right": p["fr"]},
             "rear_motor_W": {"left": p["rl"], "right": p["rr"]},
-            "front_torque_share": summary["front_torque_share"],
-            "peak_motor_torque_Nm": summary["peak_motor_torque_Nm"],
-            "energy_balance_error": summary["energy_balance_error"]}
+            "front_torque_share": summary.front_torque_share,
+            "peak_motor_torque_Nm": summary.peak_motor_torque_Nm,
+            "energy_balance_error": summary.energy_balance_error}
 
 
 def match_power(vehicle: Vehicle, requirements: MatchRequirements | None = None, dt: float = 0.05,
@@ -296,12 +334,12 @@ def match_power(vehicle: Vehicle, requirements: MatchRequirements | None = None,
         req = replace(req, shovel_force=shovel_force.peak)
     sized = size_motors(vehicle, req)
     # round the ratings up to a buildable catalogue step (10 N m, 1 kW)
-    Tf = math.ceil(sized["front_motor_peak_torque_Nm"] / 10) * 10
-    Tr = math.ceil(sized["rear_motor_peak_torque_Nm"] / 10) * 10
-    Pf = math.ceil(sized["front_motor_rated_power_W"] / 1e3) * 1e3
-    Pr = math.ceil(sized["rear_motor_rated_power_W"] / 1e3) * 1e3
+    Tf = math.ceil(sized.front_motor_peak_torque_Nm / 10) * 10
+    Tr = math.ceil(sized.rear_motor_peak_torque_Nm / 10) * 10
+    Pf = math.ceil(sized.front_motor_rated_power_W / 1e3) * 1e3
+    Pr = math.ceil(sized.rear_motor_rated_power_W / 1e3) * 1e3
     matched = vehicle.with_motors(vehicle.front_motor.scaled(Tf, Pf), vehicle.rear_motor.scaled(Tr, Pr),
-                                  ratio=sized["reduction_ratio"])
+                                  ratio=sized.reduction_ratio)
     runs = {}
     table = {}
     for name, load in (("no_load", "none"), ("full_load", "full")):
@@ -311,24 +349,21 @@ def match_power(vehicle: Vehicle, requirements: MatchRequirements | None = None,
     force = shovel_force if shovel_force is not None else (
         ShovelForce.empirical(matched) if req.shovel_force is None
         else ShovelForce.empirical(matched).scaled_to_peak(req.shovel_force))
-    split = Strategy("fixed", front_share=sized["shovel_front_share"])
+    split = Strategy("fixed", front_share=sized.shovel_front_share)
     df_sh = simulate(matched, shovel(matched, force, ground=req.ground), split, dt=min(dt, 0.02))
     runs["shovel"] = df_sh
     s = df_sh.attrs["summary"]
     ratings = {"front_motor": {"peak_torque_Nm": Tf, "rated_power_W": Pf},
                "rear_motor": {"peak_torque_Nm": Tr, "rated_power_W": Pr},
-               "reduction_ratio": sized["reduction_ratio"], "installed_power_W": 2 * Pf + 2 * Pr,
-               "shovel_front_share": sized["shovel_front_share"]}
-    result = MatchResult(
-        ratings=ratings, requirements=sized["requirements"], table3=table,
+               "reduction_ratio": sized.reduction_ratio, "installed_power_W": 2 * Pf + 2 * Pr,
+               "shovel_front_share": sized.shovel_front_share}
+    return MatchResult(
+        ratings=ratings, requirements=sized.requirements, table3=table,
         shares={"no_load_acceleration": table["no_load"]["front_torque_share"],
                 "full_load_acceleration": table["full_load"]["front_torque_share"],
-                "shovel_optimised": sized["shovel_front_share"],
-                "shovel_axle_load": sized["shovel_load_share"]},
-        shovel={"stalled": s["stalled"], "max_slip_front": s["shovel_max_slip_front"],
-                "max_slip_rear": s["shovel_max_slip_rear"], "slip_energy_J": s["shovel_slip_energy_J"],
-                "insertion_time_s": s["insertion_time_s"], "peak_shovel_force_N": s["peak_shovel_force_N"]},
-        vehicle=matched, runs=runs)
-    if pareto:
-        result.pareto = pareto_front(vehicle, req)
-    return result
+                "shovel_optimised": sized.shovel_front_share,
+                "shovel_axle_load": sized.shovel_load_share},
+        shovel={"stalled": s.stalled, "max_slip_front": s.shovel_max_slip_front,
+                "max_slip_rear": s.shovel_max_slip_rear, "slip_energy_J": s.shovel_slip_energy_J,
+                "insertion_time_s": s.insertion_time_s, "peak_shovel_force_N": s.peak_shovel_force_N},
+        pareto=pareto_front(vehicle, req) if pareto else [], vehicle=matched, runs=runs)

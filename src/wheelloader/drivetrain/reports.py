@@ -1,4 +1,4 @@
-"""Result dictionaries of the scenarios in the interface form of issue 5 (SI inside,
+"""Reports of the scenarios as printed by ``wheelloader power ... --json`` (SI inside,
 engineering units only in keys that say so, e.g. ``_kW``)."""
 
 from __future__ import annotations
@@ -6,12 +6,15 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .dynamics import WHEELS, peak, simulate
+from .dynamics import simulate
+from .matching import PAPER_TABLE3, MatchResult
 from .scenarios import ShovelForce, accelerate, shovel, v_cycle
 from .strategies import STRATEGY_NAMES, Strategy
+from .summary import WHEELS, RunSummary, peak
 from .vehicle import Vehicle
 
-__all__ = ["accelerate_report", "shovel_report", "cycle_report", "strategy_comparison", "cycle_summary"]
+__all__ = ["accelerate_report", "shovel_report", "cycle_report", "strategy_comparison", "cycle_summary",
+           "match_report"]
 
 _NAMES = {"fl": "front_left", "fr": "front_right", "rl": "rear_left", "rr": "rear_right"}
 
@@ -20,37 +23,37 @@ def _per_motor(values: dict, scale: float = 1.0) -> dict:
     return {_NAMES[w]: values[w] * scale for w in WHEELS}
 
 
-def accelerate_report(summary: dict) -> dict:
+def accelerate_report(summary: RunSummary) -> dict:
     """Fields of ``wheelloader power accelerate --json`` from a run summary."""
     return {
-        "front_torque_share": summary["front_torque_share"],
-        "peak_motor_power_kW": _per_motor(summary["peak_motor_power_W"], 1e-3),
-        "peak_motor_torque_Nm": _per_motor(summary["peak_motor_torque_Nm"]),
-        "max_slip_front": summary["max_slip_front"],
-        "max_slip_rear": summary["max_slip_rear"],
-        "energy_balance_error": summary["energy_balance_error"],
-        "peak_tractive_force_kN": summary["peak_tractive_force_N"] * 1e-3,
-        "peak_total_motor_power_kW": summary["peak_total_motor_power_W"] * 1e-3,
-        "peak_engine_power_kW": summary["peak_engine_power_W"] * 1e-3,
+        "front_torque_share": summary.front_torque_share,
+        "peak_motor_power_kW": _per_motor(summary.peak_motor_power_W, 1e-3),
+        "peak_motor_torque_Nm": _per_motor(summary.peak_motor_torque_Nm),
+        "max_slip_front": summary.max_slip_front,
+        "max_slip_rear": summary.max_slip_rear,
+        "energy_balance_error": summary.energy_balance_error,
+        "peak_tractive_force_kN": summary.peak_tractive_force_N * 1e-3,
+        "peak_total_motor_power_kW": summary.peak_total_motor_power_W * 1e-3,
+        "peak_engine_power_kW": summary.peak_engine_power_W * 1e-3,
     }
 
 
-def shovel_report(summary: dict) -> dict:
+def shovel_report(summary: RunSummary) -> dict:
     """Fields of ``wheelloader power shovel --json`` from a run summary."""
     return {
-        "max_slip_front": summary["shovel_max_slip_front"],
-        "max_slip_rear": summary["shovel_max_slip_rear"],
-        "slip_energy_J": summary["shovel_slip_energy_J"],
-        "stalled": summary["stalled"],
-        "insertion_m": summary["insertion_m"],
-        "target_insertion_m": summary["target_insertion_m"],
-        "insertion_time_s": summary["insertion_time_s"],
-        "peak_tractive_force_kN": summary["peak_tractive_force_N"] * 1e-3,
-        "peak_shovel_force_kN": summary["peak_shovel_force_N"] * 1e-3,
-        "front_torque_share_at_peak": summary["front_torque_share"],
-        "max_adhesion_use_front": summary["max_adhesion_use_front"],
-        "max_adhesion_use_rear": summary["max_adhesion_use_rear"],
-        "energy_balance_error": summary["energy_balance_error"],
+        "max_slip_front": summary.shovel_max_slip_front,
+        "max_slip_rear": summary.shovel_max_slip_rear,
+        "slip_energy_J": summary.shovel_slip_energy_J,
+        "stalled": summary.stalled,
+        "insertion_m": summary.insertion_m,
+        "target_insertion_m": summary.target_insertion_m,
+        "insertion_time_s": summary.insertion_time_s,
+        "peak_tractive_force_kN": summary.peak_tractive_force_N * 1e-3,
+        "peak_shovel_force_kN": summary.peak_shovel_force_N * 1e-3,
+        "front_torque_share_at_peak": summary.front_torque_share,
+        "max_adhesion_use_front": summary.max_adhesion_use_front,
+        "max_adhesion_use_rear": summary.max_adhesion_use_rear,
+        "energy_balance_error": summary.energy_balance_error,
     }
 
 
@@ -89,8 +92,8 @@ def cycle_report(vehicle: Vehicle, strategy: Strategy | str = "load", force: Sho
     """Run the V-cycle; returns (fields of ``wheelloader power cycle --json``, time history)."""
     df = simulate(vehicle, v_cycle(vehicle, force), strategy, dt=dt)
     s = cycle_summary(df, vehicle.rated_payload)
-    s["stalled"] = df.attrs["summary"]["stalled"]
-    s["energy_balance_error"] = df.attrs["summary"]["energy_balance_error"]
+    s["stalled"] = df.attrs["summary"].stalled
+    s["energy_balance_error"] = df.attrs["summary"].energy_balance_error
     return s, df
 
 
@@ -111,3 +114,22 @@ def run_accelerate(vehicle: Vehicle, load: str, strategy: Strategy | str = "load
     """Accelerate scenario: (report fields, time history)."""
     df = simulate(vehicle, accelerate(vehicle, load), strategy, dt=dt)
     return accelerate_report(df.attrs["summary"]), df
+
+
+def match_report(result: MatchResult) -> dict:
+    """Fields of ``wheelloader power match --json``: per condition the total and each front and
+    rear motor's peak power [kW] and the front torque share [-] (Table 3 form), the ratings,
+    shares, shovel run, requirements and Pareto points (SI), and the paper's Table 3 [kW]."""
+    table = {}
+    for cond in ("no_load", "full_load"):
+        row = result.table3[cond]
+        table[cond] = {"total_kW": row["total_W"] / 1e3,
+                       "front_motor_kW": {k: v / 1e3 for k, v in row["front_motor_W"].items()},
+                       "rear_motor_kW": {k: v / 1e3 for k, v in row["rear_motor_W"].items()},
+                       "front_torque_share": row["front_torque_share"]}
+    paper = {cond: {"total_kW": PAPER_TABLE3[cond]["total_W"] / 1e3,
+                    "front_motor_kW": PAPER_TABLE3[cond]["front_motor_W"] / 1e3,
+                    "rear_motor_kW": PAPER_TABLE3[cond]["rear_motor_W"] / 1e3}
+             for cond in ("no_load", "full_load")}
+    return {**table, "ratings": result.ratings, "shares": result.shares, "shovel": result.shovel,
+            "requirements": result.requirements, "pareto": result.pareto, "paper_table3_kW": paper}

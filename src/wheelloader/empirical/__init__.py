@@ -2,9 +2,11 @@
 
 Public API: :func:`shovel_force` [N], :class:`EmpiricalModel` (``predict``),
 :func:`calibrate` (least-squares k and K from measured loaders),
-:func:`read_measurements` (CSV), :func:`plot_calibration` (PNG).
+:func:`read_measurements` (CSV), :func:`plot_calibration` (PNG), :func:`demo_stage` (the
+demo's empirical stage).
 """
 
+from .demo import EmpiricalDemoResult, catalog_predictions, demo_stage
 from .io import bundled_measurements_path, read_measurements
 from .model import (
     CalibrationResult,
@@ -20,10 +22,13 @@ from .plot import plot_calibration
 __all__ = [
     "CalibrationResult",
     "CalibrationRow",
+    "EmpiricalDemoResult",
     "EmpiricalModel",
     "Measurement",
     "bundled_measurements_path",
     "calibrate",
+    "catalog_predictions",
+    "demo_stage",
     "plot_calibration",
     "read_measurements",
     "shovel_force",

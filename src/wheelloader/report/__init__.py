@@ -1,5 +1,5 @@
-"""End-to-end report: the `make demo` job (calibrate -> shovel force -> power match)."""
+"""End-to-end report: the ``make demo`` job (calibrate -> shovel force -> power match)."""
 
-from .demo import DemoSummary, run_demo
+from .demo import DemoSummary, StageReport, run_demo
 
-__all__ = ["DemoSummary", "run_demo"]
+__all__ = ["DemoSummary", "StageReport", "run_demo"]

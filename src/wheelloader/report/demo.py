@@ -1,11 +1,12 @@
 """The main job on built-in defaults (``make demo`` / ``wheelloader demo``).
 
-Chain, as far as the capabilities exist: material calibration -> bucket and
-linkage of the loader classes -> shovel force (empirical Eq. 1, fitted on the
-paper's 5 t loader; DEM where available) -> drivetrain power matching of the
-35 t electric loader. Each stage writes its files under ``out_dir`` and returns
-a JSON-able summary; the whole report goes to ``out_dir/report.json``.
-Stages run in order; a finished stage's files are kept even if a later one fails.
+Chain: material calibration -> bucket and linkage of the loader classes -> shovel force
+(empirical Eq. 1, fitted on the paper's 5 t loader; DEM bed and moving-mesh stages) ->
+drivetrain power matching of the 35 t electric loader. Each stage writes its files under
+``out_dir`` and returns its result (a dict or a result object with ``to_dict()``); the whole
+report goes to ``out_dir/report.json`` and ``out_dir/report.md``. Stages run in order; a
+finished stage's files are kept even if a later one fails. Every stage module is imported
+explicitly: a broken module fails the demo loudly.
 """
 
 from __future__ import annotations
@@ -13,55 +14,44 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from .. import bucket, drivetrain
-from ..empirical import bundled_measurements_path, calibrate, plot_calibration, read_measurements
-from ..results import to_jsonable
+from ..empirical import demo as empirical_demo
+from ..results import Result, to_jsonable
 
-__all__ = ["DemoSummary", "run_demo", "empirical_stage"]
+__all__ = ["DemoSummary", "StageReport", "run_demo", "empirical_stage"]
+
+empirical_stage = empirical_demo.demo_stage
+"""The empirical stage (:func:`wheelloader.empirical.demo.demo_stage`), under its former name."""
 
 
-@dataclass
-class DemoSummary:
-    """What the demo did: per stage its status, runtime [s] and summary."""
+@dataclass(frozen=True)
+class StageReport(Result):
+    """One stage of the demo: ``status``, wall time ``runtime_s`` [s], a one-line ``headline``
+    (engineering units) and the stage's ``result`` as a plain dict (SI unless keys say so)."""
+
+    status: str
+    runtime_s: float
+    headline: str
+    result: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class DemoSummary(Result):
+    """What the demo did: the output folder and, per stage, its :class:`StageReport`."""
 
     out_dir: Path
-    stages: dict[str, dict[str, Any]] = field(default_factory=dict)
+    stages: dict[str, StageReport]
 
     def lines(self) -> list[str]:
+        """Console lines: where the report is, then per stage status, runtime [s] and headline."""
         out = [f"report written to {self.out_dir / 'report.json'}"]
         for name, st in self.stages.items():
-            out.append(f"  {name:<12} {st['status']:<10} {st['runtime_s']:7.1f} s  {st.get('headline', '')}")
+            out.append(f"  {name:<12} {st.status:<10} {st.runtime_s:7.1f} s  {st.headline}")
         return out
-
-
-def _catalog_predictions(result) -> dict[str, float]:
-    """Eq. (1) shovel force [N] of every catalog class."""
-    out = {}
-    for row in bucket.catalog():
-        name = str(row["class"])
-        machine = bucket.load_class(name)
-        out[name] = result.model.predict(machine.bucket_width, machine.bucket_depth)
-    return out
-
-
-def empirical_stage(out_dir: Path, quick: bool = False) -> dict[str, Any]:
-    """Fit Eq. (1)-(3) on the paper's 5 t loader; predict every catalog class;
-    write empirical.json and empirical.png."""
-    result = calibrate(read_measurements(bundled_measurements_path()), k_decimals=3)
-    data = result.to_dict()
-    data["note"] = "k rounded to 3 decimals before K is fitted, as the paper does"
-    predictions = _catalog_predictions(result)
-    data["predicted_kN"] = {name: force / 1000.0 for name, force in predictions.items()}
-    (out_dir / "empirical.json").write_text(json.dumps(to_jsonable(data), indent=2))
-    plot_calibration(result, out_dir / "empirical.png",
-                     {n: f for n, f in predictions.items() if n not in {r.loader for r in result.rows}})
-    data["headline"] = f"k = {result.model.k:.4g}, K = {result.model.K:.5g}"
-    data["predicted_N"] = predictions
-    return data
 
 
 def _calibration_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> Any:
@@ -83,8 +73,19 @@ def _dem_mesh_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> Any:
 
 
 def _power_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> Any:
-    force = results.get("empirical", {}).get("predicted_N", {}).get("35t")
+    force = results["empirical"]["predicted_N"]["35t"]
     return drivetrain.demo_stage(out_dir, quick=quick, shovel_force_N=force)
+
+
+STAGES: tuple[tuple[str, Callable[[Path, bool, dict[str, Any]], Any]], ...] = (
+    ("calibration", _calibration_stage),
+    ("bucket", lambda d, q, r: bucket.demo_stage(d, quick=q)),
+    ("empirical", lambda d, q, r: empirical_demo.demo_stage(d, quick=q)),
+    ("dem", _dem_stage),
+    ("dem_mesh", _dem_mesh_stage),
+    ("power", _power_stage),
+)
+"""The stages in order: (name, runner(out_dir, quick, results of the earlier stages))."""
 
 
 def _headline(name: str, data: dict[str, Any]) -> str:
@@ -96,6 +97,8 @@ def _headline(name: str, data: dict[str, Any]) -> str:
                     + ("" if data.get("converged") else " (not converged)"))
         if name == "bucket":
             return f"{len(data['classes'])} classes rated"
+        if name == "empirical":
+            return f"k = {data['k']:.4g}, K = {data['K']:.5g}"
         if name == "dem":
             return (f"{data['particles']} clumps, solid fraction {data['solid_fraction']:.3f}, "
                     f"coordination {data['coordination']:.2f}")
@@ -114,29 +117,21 @@ def _as_dict(data: Any) -> dict[str, Any]:
 
 
 def run_demo(out_dir: str | Path = "out", *, quick: bool = False) -> DemoSummary:
-    """Run every available stage into ``out_dir``; returns the summary (also in report.json)."""
+    """Run every stage into ``out_dir``; returns the summary (also in report.json and report.md)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    summary = DemoSummary(out_dir)
+    stages: dict[str, StageReport] = {}
     results: dict[str, Any] = {}
-
-    stages: list[tuple[str, Callable[[Path, bool, dict], Any]]] = [
-        ("calibration", _calibration_stage),
-        ("bucket", lambda d, q, r: bucket.demo_stage(d, quick=q)),
-        ("empirical", lambda d, q, r: empirical_stage(d, quick=q)),
-        ("dem", _dem_stage),
-        ("dem_mesh", _dem_mesh_stage),
-        ("power", _power_stage),
-    ]
-    for name, fn in stages:
+    for name, fn in STAGES:
         t0 = time.perf_counter()
         data = _as_dict(fn(out_dir, quick, results))
         results[name] = data
         headline = data.pop("headline", "") or _headline(name, data)
-        summary.stages[name] = {"status": "done", "runtime_s": time.perf_counter() - t0,
-                                "headline": headline, "result": data}
+        stages[name] = StageReport(status="done", runtime_s=time.perf_counter() - t0,
+                                   headline=headline, result=data)
         # written after every stage so finished results survive a later failure
-        (out_dir / "report.json").write_text(json.dumps(to_jsonable(summary.stages), indent=2))
+        (out_dir / "report.json").write_text(json.dumps(to_jsonable(stages), indent=2))
+    summary = DemoSummary(out_dir=out_dir, stages=stages)
     _write_markdown(summary)
     return summary
 
@@ -145,7 +140,7 @@ def _write_markdown(summary: DemoSummary) -> Path:
     """``report.md``: what ran, the headline of each stage and the plots, for a person to read."""
     lines = ["# wheelloader demo report", "", "| stage | status | runtime s | result |", "|---|---|---|---|"]
     for name, st in summary.stages.items():
-        lines.append(f"| {name} | {st['status']} | {st['runtime_s']:.1f} | {st.get('headline', '')} |")
+        lines.append(f"| {name} | {st.status} | {st.runtime_s:.1f} | {st.headline} |")
     plots = sorted(p.relative_to(summary.out_dir) for p in summary.out_dir.rglob("*.png"))
     if plots:
         lines += ["", "## Plots", ""] + [f"![{p.stem}]({p.as_posix()})" for p in plots]
