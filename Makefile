@@ -4,7 +4,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT ?= out
 
-.PHONY: demo test test-fast lint install clean
+.PHONY: demo test test-fast lint install clean api-docs
 
 $(STAMP): pyproject.toml scripts/ensure-venv.sh
 	bash scripts/ensure-venv.sh $(VENV)
@@ -23,6 +23,9 @@ test: $(STAMP)
 
 test-fast: $(STAMP)
 	$(PY) -m pytest -m "not slow"
+
+api-docs: $(STAMP)
+	PYTHONPATH=src $(PY) scripts/api_reference.py
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .

@@ -56,7 +56,7 @@ def read_csv(
     increasing: str | None = None,
     min_rows: int = 1,
 ) -> dict[str, np.ndarray | list[str]]:
-    """Read ``path`` and validate it against ``columns``.
+    """Read ``path`` and validate it against ``columns`` (values in each column's SI unit).
 
     ``increasing`` names a numeric column that must be strictly increasing (a
     time or distance axis). Lines starting with ``#`` are comments. Optional

@@ -24,7 +24,8 @@ def in_range(
     lt: float | None = None,
     le: float | None = None,
 ) -> bool:
-    """True if ``value`` is a finite number within every given bound (same unit as the bounds)."""
+    """True if ``value`` is a finite number within every given bound (value and bounds in the
+    same SI unit)."""
     try:
         finite = math.isfinite(value)
     except TypeError:
@@ -41,7 +42,7 @@ def in_range(
 def interval_text(
     gt: float | None = None, ge: float | None = None, lt: float | None = None, le: float | None = None
 ) -> str:
-    """The bounds as an interval, e.g. ``(0, 1]`` or ``[0, inf)``."""
+    """The bounds (SI, the unit of the value) as an interval, e.g. ``(0, 1]`` or ``[0, inf)``."""
     lo = f"({gt:g}" if gt is not None else (f"[{ge:g}" if ge is not None else "(-inf")
     hi = f"{lt:g})" if lt is not None else (f"{le:g}]" if le is not None else "inf)")
     return f"{lo}, {hi}"
@@ -50,7 +51,8 @@ def interval_text(
 def bounds_text(
     gt: float | None = None, ge: float | None = None, lt: float | None = None, le: float | None = None
 ) -> str:
-    """The bounds as comparisons, e.g. ``> 0 and <= 5``; ``any finite number`` without bounds."""
+    """The bounds (SI, the unit of the value) as comparisons, e.g. ``> 0 and <= 5``;
+    ``any finite number`` without bounds."""
     parts = [f"{op} {bound:g}" for op, bound in ((">", gt), (">=", ge), ("<", lt), ("<=", le))
              if bound is not None]
     return " and ".join(parts) if parts else "any finite number"

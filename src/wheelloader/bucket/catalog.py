@@ -20,6 +20,7 @@ from .machine import Machine, MachineConfig
 __all__ = ["catalog", "load_class", "CLASS_NAMES", "class_config"]
 
 CLASS_NAMES = ("3t", "5t", "7t", "9t", "12t", "15t", "35t")
+"""The bundled loader classes, named by rated load (t = 1000 kg)."""
 
 
 def _data_dir():

@@ -4,9 +4,8 @@ Power path (paper section 6): diesel engine -> generator -> rectifier / DC bus -
 four inverters -> four wheel motors -> four hub reducers -> wheels; a fifth motor
 on the same bus drives the hydraulic pump of the working device.
 
-All parameters are SI (W, N m, rad/s, kg m^2). Losses are modelled where the
-issue asks for them: motor copper loss ~ T^2, iron/friction loss ~ |omega|, a
-constant loss; reducer and inverter as constant efficiencies applied in the
+All parameters are SI (W, N m, rad/s, kg m^2). Losses: motor copper loss ~ T^2,
+iron/friction loss ~ |omega|, a constant loss; reducer and inverter as constant efficiencies applied in the
 direction of the power flow; generator as a constant efficiency.
 """
 
@@ -110,8 +109,9 @@ class Inverter(ConfigModel):
 
 
 class Reducer(ConfigModel):
-    """Wheel-hub reducer: wheel torque = ratio * efficiency * motor torque when the motor drives,
-    ratio / efficiency * motor torque when the wheel drives the motor (braking)."""
+    """Wheel-hub reducer: wheel torque [N m] = ratio * efficiency * motor torque when the motor
+    drives, ratio / efficiency * motor torque when the wheel drives the motor (braking); ratio and
+    efficiency dimensionless [-]."""
 
     ratio: float = quantity(..., unit="1", gt=1, le=500, description="motor speed / wheel speed")
     efficiency: float = quantity(0.95, unit="1", gt=0, le=1, description="mechanical efficiency")
@@ -134,7 +134,7 @@ class TractionMotor(ConfigModel):
     |T| <= ``rated_power`` / |omega| (constant power) up to ``max_speed``; above it the
     torque fades linearly to zero over 5 % of ``max_speed`` (keeps the model continuous).
 
-    Losses [W] (issue 5: copper ~ T^2, iron/friction ~ speed, a constant), expressed as
+    Losses [W] (copper ~ T^2, iron/friction ~ speed, a constant), expressed as
     fractions of the rated power so that re-rated motors keep the shape of their map:
     P_cu = f_cu P (T/T_peak)^2, P_fe = f_fe P |omega|/omega_max, P_0 = f_0 P.
     """

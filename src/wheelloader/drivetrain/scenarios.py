@@ -30,7 +30,9 @@ __all__ = ["ShovelForce", "Phase", "Scenario", "accelerate", "shovel", "v_cycle"
            "EMPIRICAL_k", "JERK_TIME"]
 
 EMPIRICAL_K = 4.7318
-"""K of Eq. (1) from the paper's 5 t calibration example (PAPER.md section 3)."""
+"""K of Eq. (1) from the 5 t calibration example of section 3 of "Research on Shovel-Force
+Prediction and Power-Matching Optimization of a Large-Tonnage Electric Wheel Loader" (Applied
+Sciences, 2024)."""
 EMPIRICAL_k = 1.013
 """Bucket-depth coefficient k of Eq. (2) from the same example."""
 

@@ -23,10 +23,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..validation import check_range
 
 __all__ = ["Strategy", "StrategyContext", "make_strategy", "STRATEGY_NAMES"]
 
 STRATEGY_NAMES = ("equal", "fixed", "load", "slip-control")
+"""The torque-split strategies: equal shares, a fixed front share, load-proportional, slip control."""
 
 
 @dataclass
@@ -56,15 +58,13 @@ class Strategy:
     def __post_init__(self) -> None:
         if self.name not in STRATEGY_NAMES:
             raise InputError(field="strategy", value=self.name, allowed=f"one of {', '.join(STRATEGY_NAMES)}")
-        if not 0.0 <= self.front_share <= 1.0:
-            raise InputError(field="front_share", value=self.front_share, allowed="must be in [0, 1]")
-        if not 0.0 < self.target_slip < 1.0:
-            raise InputError(field="target_slip", value=self.target_slip, allowed="must be in (0, 1)")
-        if not 0.0 < self.slip_band < 1.0:
-            raise InputError(field="slip_band", value=self.slip_band, allowed="must be in (0, 1)")
+        check_range("front_share", self.front_share, ge=0.0, le=1.0)
+        check_range("target_slip", self.target_slip, gt=0.0, lt=1.0)
+        check_range("slip_band", self.slip_band, gt=0.0, lt=1.0)
 
     @property
     def display_name(self) -> str:
+        """Name for tables and plots: the label if given, else the strategy (with its share)."""
         if self.label:
             return self.label
         if self.name == "fixed":
@@ -104,5 +104,6 @@ class Strategy:
 
 
 def make_strategy(name: str, front_share: float = 0.5, target_slip: float = 0.15) -> Strategy:
-    """A :class:`Strategy` by CLI name (``equal``, ``fixed``, ``load``, ``slip-control``)."""
+    """A :class:`Strategy` by CLI name (``equal``, ``fixed``, ``load``, ``slip-control``), with
+    the front torque share [-] for ``fixed`` and the target slip [-] for ``slip-control``."""
     return Strategy(name=name, front_share=front_share, target_slip=target_slip)

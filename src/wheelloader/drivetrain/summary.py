@@ -17,8 +17,10 @@ from .vehicle import Vehicle
 __all__ = ["WHEELS", "ENERGY_TERMS", "EnergyBalance", "RunSummary", "energy_balance", "peak", "summarize"]
 
 WHEELS = ("fl", "fr", "rl", "rr")
+"""The four driven wheels: front left, front right, rear left, rear right."""
 ENERGY_TERMS = ("dc_traction", "rolling", "slip", "shovel", "grade", "copper", "iron", "constant",
                 "reducer", "inverter", "pump", "generator_out", "resistor", "shortfall")
+"""The energy terms integrated over a run [J] (columns ``E_<term>_J`` of the time history)."""
 
 _STALL_TIME = 1.0       # s held by the pile that counts as a stall
 _HELD_FORCE_SHARE = 0.95  # pile reaction below this share of the available resistance: held

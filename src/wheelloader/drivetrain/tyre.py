@@ -151,7 +151,8 @@ class TractionCurve(ConfigModel):
 
 
 class Ground(ConfigModel):
-    """A ground type: traction curve, rolling-resistance coefficient, and where the numbers come from."""
+    """A ground type: traction curve mu(s), rolling-resistance coefficient f = R / N [-], and
+    where the numbers come from."""
 
     description: str = ""
     source: str

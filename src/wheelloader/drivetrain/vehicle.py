@@ -153,6 +153,7 @@ class AxleLoads:
 
     @property
     def total(self) -> float:
+        """Sum of both axle loads [N]."""
         return self.front + self.rear
 
     @property

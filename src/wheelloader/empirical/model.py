@@ -202,7 +202,8 @@ def calibrate(
     k_decimals: int | None = None,
     weighting: Literal["relative", "absolute"] = "relative",
 ) -> CalibrationResult:
-    """Fit k and K of Eq. (1)-(3) to measured loaders by least squares.
+    """Fit k and K of Eq. (1)-(3) (both dimensionless [-]) to measured loaders (forces [N],
+    lengths [m]) by least squares.
 
     * k: from the rows with a measured insertion depth, least squares of
       L_i = k L1_i, i.e. k = sum(L_i L1_i) / sum(L1_i^2). If no row has one, ``k``

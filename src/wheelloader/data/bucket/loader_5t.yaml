@@ -81,23 +81,23 @@ linkage:
   rocker_mass: 368.8
   link_mass: 58.2
 provenance:
-  vehicle.rated_load: 'source: LiuGong 856 rated load 5000 kg (REFERENCES.md, Machines)'
-  vehicle.operating_weight: 'source: LiuGong 856III operating weight 18 452 kg (REFERENCES.md,
-    Machines)'
-  vehicle.spec_capacity: 'source: LiuGong 856 bucket 3.0 m3 (REFERENCES.md, Machines)'
-  vehicle.wheelbase: 'source: LiuGong 856III wheelbase 3.25 m (REFERENCES.md, Machines)'
-  vehicle.tyre_size: 'source: LiuGong 856III tyres 23.5R25 (REFERENCES.md, Machines)'
+  vehicle.rated_load: 'source: LiuGong 856 rated load 5000 kg (LiuGong specification sheet)'
+  vehicle.operating_weight: 'source: LiuGong 856III operating weight 18 452 kg (LiuGong
+    specification sheet)'
+  vehicle.spec_capacity: 'source: LiuGong 856 bucket 3.0 m3 (LiuGong specification sheet)'
+  vehicle.wheelbase: 'source: LiuGong 856III wheelbase 3.25 m (LiuGong specification sheet)'
+  vehicle.tyre_size: 'source: LiuGong 856III tyres 23.5R25 (LiuGong specification sheet)'
   vehicle.tyre_rolling_radius: designed
   vehicle.cg: designed
   vehicle.carry_hinge_height: designed
-  vehicle.breakout_rating: 'source: LiuGong 856 / 856III breakout force 160 kN (REFERENCES.md,
-    Machines)'
-  vehicle.dump_clearance_rating: 'source: LiuGong 856 dump height 3.10 m (REFERENCES.md,
-    Machines)'
-  bucket.inner_width: 'source: paper, 5 t loader bucket width B = 2.88 m (PAPER.md
-    section 3)'
-  bucket.floor_length: 'source: paper, 5 t loader bucket depth L1 = 1.1407 m (PAPER.md
-    section 3)'
+  vehicle.breakout_rating: 'source: LiuGong 856 / 856III breakout force 160 kN (LiuGong
+    specification sheet)'
+  vehicle.dump_clearance_rating: 'source: LiuGong 856 dump height 3.10 m (LiuGong
+    specification sheet)'
+  bucket.inner_width: 'source: paper, 5 t loader bucket width B = 2.88 m (Applied
+    Sciences 2024, section 3)'
+  bucket.floor_length: 'source: paper, 5 t loader bucket depth L1 = 1.1407 m (Applied
+    Sciences 2024, section 3)'
   bucket.back_wall_height: designed
   bucket.back_wall_angle_deg: designed
   bucket.heel_radius: designed

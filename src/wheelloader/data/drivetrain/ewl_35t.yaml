@@ -1,7 +1,8 @@
 # 35 t electric wheel loader (XCMG XC9350 class, diesel-electric, four wheel motors),
-# the machine of the paper's section 6. Public XC9350 specifications were not found
-# (shared/REFERENCES.md), so most values are DESIGNED: scaled from the LiuGong 856III
-# (5 t class, public data in REFERENCES.md) with the mass ratio of the rated loads and
+# the machine of section 6 of "Research on Shovel-Force Prediction and Power-Matching
+# Optimization of a Large-Tonnage Electric Wheel Loader" (Applied Sciences, 2024). Public
+# XC9350 specifications were not found, so most values are DESIGNED: scaled from the
+# LiuGong 856III (5 t class, public specification sheet) with the mass ratio of the rated loads and
 # lengths with the cube root of the mass ratio, s = (129 000 / 18 452)^(1/3) = 1.91.
 # Every value's origin is in `sources` below. The motors are an initial design; the
 # matched ratings come from `wheelloader power match`.
@@ -61,7 +62,7 @@ pump:
   working_device_mass: 20000.0
 sources:
   name: "source: paper section 6 (35 t EWL, XCMG prototype)"
-  empty_mass: "designed: 35 t x 18 452 kg / 5 000 kg (LiuGong 856III operating mass / rated load, REFERENCES.md) = 129 t"
+  empty_mass: "designed: 35 t x 18 452 kg / 5 000 kg (LiuGong 856III operating mass / rated load, specification sheets) = 129 t"
   rated_payload: "source: paper section 6, 35 t rated load (full-load tests with 35 t in the bucket)"
   wheelbase: "designed: LiuGong 856III 3.25 m x s (s = 1.91, cube-root mass scaling)"
   cog_behind_front_axle: "designed: 0.45 wheelbase (empty machine 55 % on the front axle at rest: lift arms and bucket ahead of the front axle, counterweight behind the rear)"
@@ -100,7 +101,7 @@ sources:
   inverter.efficiency: "designed: IGBT traction inverter"
   generator.efficiency: "designed: synchronous generator + rectifier"
   engine.torque_curve_rpm: "designed: 1800 rpm genset diesel"
-  engine.torque_curve_Nm: "designed: 1054 kW at 1800 rpm = XC9260BEWL's 1050 hp (783 kW, REFERENCES.md) x 35 t / 26 t"
+  engine.torque_curve_Nm: "designed: 1054 kW at 1800 rpm = XC9260BEWL's 1050 hp (783 kW, XCMG product data) x 35 t / 26 t"
   engine.operating_speed_rpm: "designed: governed genset speed"
   pump.rated_power: "designed"
   pump.motor_efficiency: "designed"

@@ -1,8 +1,7 @@
 # Ground types for the traction model. mu(s) = mu_max (1 - exp(-c s)) with the slip
 # shape c = 7.5 of the Brixius (1987) / ASABE D497 gross-traction equation and the level
-# mu_max from the rubber-tyre traction coefficients compiled by Noon (1994), as quoted in
-# shared/REFERENCES.md. Rolling resistance R/W = 0.02 + 0.015 per inch of tyre
-# penetration (same references); the penetration is the design assumption named below.
+# mu_max from the rubber-tyre traction coefficients compiled by Noon (1994). Rolling
+# resistance R/W = 0.02 + 0.015 per inch of tyre penetration (same references); the penetration is the design assumption named below.
 gravel:
   description: loose gravel / dirt surface
   source: "mu_max 0.35: Noon (1994) gravel/dirt road; c 7.5: Brixius (1987), ASABE D497; rolling 0.035: 2 % + 1.5 %/inch at 1 inch penetration (designed penetration)"
