@@ -172,7 +172,11 @@ def render_entry(name: str, obj: Any, modules: list[ModuleType]) -> list[str]:
     """The Markdown section of one public name."""
     kind, doc = describe(name, obj, modules)
     lines = [f"### `{name}`", ""]
-    if kind in ("class", "function"):
+    if kind == "class" and isinstance(getattr(obj, "model_fields", None), dict):
+        # a pydantic model: its generated signature repeats the constraints (in a form that
+        # depends on import order); the fields table states type, default, unit and range
+        lines += [f"*class* `{name}(**fields)` (pydantic model)", ""]
+    elif kind in ("class", "function"):
         lines += [f"*{kind}* `{_signature(obj, name)}`", ""]
     elif kind == "constant":
         lines += [f"*constant* `{name} = {_clean(repr(obj))[:200]}`", ""]

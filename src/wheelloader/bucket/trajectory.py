@@ -22,6 +22,7 @@ CSV formats (``#`` comment lines allowed, header required, SI units):
 from __future__ import annotations
 
 import csv
+import math
 from pathlib import Path
 
 import numpy as np
@@ -31,7 +32,8 @@ from ..tables import Column, read_csv
 from .machine import Machine
 
 __all__ = ["bucket_motion", "read_strokes", "write_motion", "cylinder_history", "read_wrenches",
-           "write_forces", "bucket_quaternion", "MOTION_COLUMNS", "FORCE_COLUMNS"]
+           "write_forces", "bucket_quaternion", "MOTION_COLUMNS", "FORCE_COLUMNS", "motion_from_csv",
+           "forces_from_csv"]
 
 MOTION_COLUMNS = ("time_s", "x_m", "y_m", "z_m", "qw", "qx", "qy", "qz")
 
@@ -162,3 +164,33 @@ def cylinder_history(machine: Machine, time: np.ndarray, lift_stroke: np.ndarray
             out[k][i] = r[k]
     out["time_s"] = np.asarray(time, float)
     return out
+
+
+def motion_from_csv(machine: Machine, strokes_csv: str | Path, out: str | Path, *,
+                    start_x: float = 0.0) -> dict:
+    """Strokes CSV -> motion CSV (:func:`read_strokes`, :func:`bucket_motion`, :func:`write_motion`).
+
+    ``start_x`` [m] is the world x of the machine origin at travel 0. Returns the class, the
+    number of poses, the output path, the duration [s] and the bucket-angle range [deg].
+    """
+    data = read_strokes(strokes_csv)
+    motion = bucket_motion(machine, data["time"], data["lift"], data["tilt"], data["travel"],
+                           start_x=start_x, source=str(strokes_csv))
+    write_motion(out, motion)
+    return {"class": machine.name, "rows": len(motion["time"]), "out": str(out),
+            "duration_s": float(motion["time"][-1] - motion["time"][0]),
+            "bucket_angle_range_deg": [math.degrees(float(motion["bucket_angle"].min())),
+                                       math.degrees(float(motion["bucket_angle"].max()))]}
+
+
+def forces_from_csv(machine: Machine, wrenches_csv: str | Path, out: str | Path) -> dict:
+    """Wrenches CSV -> cylinder-force CSV (:func:`read_wrenches`, :func:`cylinder_history`,
+    :func:`write_forces`). Returns the class, the number of rows, the output path and the peak
+    magnitude of every force [N] and pressure [Pa] column (``peak_<column>``)."""
+    d = read_wrenches(wrenches_csv)
+    res = cylinder_history(machine, d["time_s"], d["lift_stroke_m"], d["tilt_stroke_m"],
+                           np.column_stack([d["fx_N"], d["fy_N"], d["fz_N"]]),
+                           np.column_stack([d["mx_Nm"], d["my_Nm"], d["mz_Nm"]]), source=str(wrenches_csv))
+    write_forces(out, res)
+    return {"class": machine.name, "rows": len(res["time_s"]), "out": str(out),
+            **{f"peak_{k}": float(np.max(np.abs(res[k]))) for k in FORCE_COLUMNS[1:]}}

@@ -125,21 +125,10 @@ def trajectory(
     json_out: bool = typer.Option(False, "--json", help="Print a JSON summary."),
 ) -> None:
     """Bucket body-frame motion in the world (for the DEM's PrescribedMotion) from strokes."""
-    from ..bucket.trajectory import bucket_motion, read_strokes, write_motion
+    from ..bucket.trajectory import motion_from_csv
 
-    machine = _machine(class_name, config)
-    data = read_strokes(strokes_csv)
-    motion = bucket_motion(machine, data["time"], data["lift"], data["tilt"], data["travel"],
-                           start_x=start_x, source=str(strokes_csv))
-    write_motion(out, motion)
-    summary = {"class": machine.name, "rows": len(motion["time"]), "out": str(out),
-               "duration_s": float(motion["time"][-1] - motion["time"][0]),
-               "bucket_angle_range_deg": [math.degrees(float(motion["bucket_angle"].min())),
-                                          math.degrees(float(motion["bucket_angle"].max()))]}
-    if json_out:
-        print_json(summary)
-    else:
-        typer.echo(f"wrote {summary['rows']} poses to {out}")
+    summary = motion_from_csv(_machine(class_name, config), strokes_csv, out, start_x=start_x)
+    _print_summary(summary, json_out, f"wrote {summary['rows']} poses to {out}")
 
 
 @app.command()
@@ -152,22 +141,17 @@ def forces(
     json_out: bool = typer.Option(False, "--json", help="Print a JSON summary (peaks)."),
 ) -> None:
     """Lift and tilt cylinder forces and pressures from a time series of bucket wrenches."""
-    import numpy as np
+    from ..bucket.trajectory import forces_from_csv
 
-    from ..bucket.trajectory import FORCE_COLUMNS, cylinder_history, read_wrenches, write_forces
+    summary = forces_from_csv(_machine(class_name, config), wrenches_csv, out)
+    _print_summary(summary, json_out, f"wrote {summary['rows']} rows to {out}")
 
-    machine = _machine(class_name, config)
-    d = read_wrenches(wrenches_csv)
-    res = cylinder_history(machine, d["time_s"], d["lift_stroke_m"], d["tilt_stroke_m"],
-                           np.column_stack([d["fx_N"], d["fy_N"], d["fz_N"]]),
-                           np.column_stack([d["mx_Nm"], d["my_Nm"], d["mz_Nm"]]), source=str(wrenches_csv))
-    write_forces(out, res)
-    summary = {"class": machine.name, "rows": len(res["time_s"]), "out": str(out),
-               **{f"peak_{k}": float(np.max(np.abs(res[k]))) for k in FORCE_COLUMNS[1:]}}
+
+def _print_summary(summary: dict, json_out: bool, line: str) -> None:
     if json_out:
         print_json(summary)
     else:
-        typer.echo(f"wrote {summary['rows']} rows to {out}")
+        typer.echo(line)
 
 
 @app.command()

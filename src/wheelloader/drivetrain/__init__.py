@@ -1,5 +1,9 @@
 """Electric drivetrain of a large wheel loader: traction, slip, torque split, power matching.
 
+After section 6 of "Research on Shovel-Force Prediction and Power-Matching Optimization of a
+Large-Tonnage Electric Wheel Loader" (Applied Sciences, 2024); traction after Brixius (1987) /
+ASABE D497.
+
 Public API: :func:`load_vehicle`, :func:`simulate`, :func:`match_power`, :func:`demo_stage`,
 scenario builders :func:`accelerate`, :func:`shovel`, :func:`v_cycle`, :class:`ShovelForce`,
 :class:`Strategy`.
