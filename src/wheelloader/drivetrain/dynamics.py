@@ -176,31 +176,8 @@ class _PhaseModel:
         t_m = np.where(motoring, t_w_dem / (c.ratio * c.eta_g), t_w_dem * c.eta_g / c.ratio)
         t_m = np.clip(t_m, -lim_m, lim_m)
 
-        # DC bus: pump first, traction scaled to what the genset has left
         p_pump = ph.pump_power
-        cu = c.k_cu * t_m * t_m
-        fe = c.k_fe * np.abs(w_m)
-        p_ac = t_m * w_m + cu + fe + c.p0
-        p_dc = np.where(p_ac >= 0.0, p_ac / c.eta_inv, p_ac * c.eta_inv)
-        demand = float(p_dc.sum()) + p_pump
-        shortfall = max(demand - c.genset, 0.0)
-        if shortfall > 0.0:
-            drive = (t_m * w_m > 0.0)
-            avail = c.genset - p_pump
-            qa = float((c.k_cu * t_m * t_m)[drive].sum()) / c.eta_inv
-            qb = float((t_m * w_m)[drive].sum()) / c.eta_inv
-            fixed = float(((fe + c.p0) / c.eta_inv)[drive].sum() + p_dc[~drive].sum())
-            qc = fixed - avail
-            if qa > 0.0:
-                disc = qb * qb - 4.0 * qa * qc
-                lam = (-qb + math.sqrt(max(disc, 0.0))) / (2.0 * qa)
-            else:
-                lam = -qc / qb if qb > 0 else 0.0
-            lam = min(max(lam, 0.0), 1.0)
-            t_m = np.where(drive, t_m * lam, t_m)
-            cu = c.k_cu * t_m * t_m
-            p_ac = t_m * w_m + cu + fe + c.p0
-            p_dc = np.where(p_ac >= 0.0, p_ac / c.eta_inv, p_ac * c.eta_inv)
+        t_m, cu, fe, p_ac, p_dc, shortfall = self._bus_limited(t_m, w_m, p_pump)
         motoring = t_m * w_m >= 0.0
         t_w = np.where(motoring, t_m * c.ratio * c.eta_g, t_m * c.ratio / c.eta_g)
 
@@ -228,21 +205,10 @@ class _PhaseModel:
         dy[1] = acc
         dy[2:6] = dw
         dy[6] = (acc - a_f) / _ACCEL_FILTER_TAU
-        e = dy[_N_DYN:]
-        e[0] = float(p_dc.sum())
-        e[1] = roll * v
-        e[2] = p_slip
-        e[3] = f_h * v
-        e[4] = (self.m + fill) * self.gt * v
-        e[5] = float(cu.sum())
-        e[6] = float(fe.sum())
-        e[7] = float(c.p0.sum())
-        e[8] = float((p_mech - p_wheel).sum())
-        e[9] = float((p_dc - p_ac).sum())
-        e[10] = p_pump
-        e[11] = gen_out
-        e[12] = resistor
-        e[13] = shortfall
+        # the powers whose integrals are the ENERGY_TERMS, in that order
+        dy[_N_DYN:] = (float(p_dc.sum()), roll * v, p_slip, f_h * v, (self.m + fill) * self.gt * v,
+                       float(cu.sum()), float(fe.sum()), float(c.p0.sum()), float((p_mech - p_wheel).sum()),
+                       float((p_dc - p_ac).sum()), p_pump, gen_out, resistor, shortfall)
         if not full:
             return dy
         f_env = float(lim_w.sum()) / c.r
@@ -267,17 +233,47 @@ class _PhaseModel:
         }
         tot = float(t_w.sum())
         diag["front_torque_share"] = float(t_w[:2].sum()) / tot if abs(tot) > 1e-6 else math.nan
+        per_wheel = {"wheel_torque_{}_Nm": t_w, "motor_torque_{}_Nm": t_m, "wheel_speed_{}_rad_s": w,
+                     "motor_speed_{}_rad_s": w_m, "slip_{}": s, "normal_load_{}_N": n,
+                     "motor_mech_power_{}_W": p_mech, "motor_elec_power_{}_W": p_ac,
+                     "inverter_dc_power_{}_W": p_dc}
         for j, name in enumerate(WHEELS):
-            diag[f"wheel_torque_{name}_Nm"] = float(t_w[j])
-            diag[f"motor_torque_{name}_Nm"] = float(t_m[j])
-            diag[f"wheel_speed_{name}_rad_s"] = float(w[j])
-            diag[f"motor_speed_{name}_rad_s"] = float(w_m[j])
-            diag[f"slip_{name}"] = float(s[j])
-            diag[f"normal_load_{name}_N"] = float(n[j])
-            diag[f"motor_mech_power_{name}_W"] = float(p_mech[j])
-            diag[f"motor_elec_power_{name}_W"] = float(p_ac[j])
-            diag[f"inverter_dc_power_{name}_W"] = float(p_dc[j])
+            for column, values in per_wheel.items():
+                diag[column.format(name)] = float(values[j])
         return dy, diag
+
+    def _bus_limited(self, t_m: np.ndarray, w_m: np.ndarray, p_pump: float):
+        """DC bus: pump first, traction scaled to what the genset has left.
+
+        Returns the motor torques [N m] (motoring ones scaled by one factor if the demand
+        exceeds the genset), copper and iron losses, terminal and DC powers [W] per motor, and
+        the power shortfall [W] (0 when the genset covers the demand).
+        """
+        c = self.c
+        cu = c.k_cu * t_m * t_m
+        fe = c.k_fe * np.abs(w_m)
+        p_ac = t_m * w_m + cu + fe + c.p0
+        p_dc = np.where(p_ac >= 0.0, p_ac / c.eta_inv, p_ac * c.eta_inv)
+        demand = float(p_dc.sum()) + p_pump
+        shortfall = max(demand - c.genset, 0.0)
+        if shortfall > 0.0:
+            drive = (t_m * w_m > 0.0)
+            avail = c.genset - p_pump
+            qa = float((c.k_cu * t_m * t_m)[drive].sum()) / c.eta_inv
+            qb = float((t_m * w_m)[drive].sum()) / c.eta_inv
+            fixed = float(((fe + c.p0) / c.eta_inv)[drive].sum() + p_dc[~drive].sum())
+            qc = fixed - avail
+            if qa > 0.0:
+                disc = qb * qb - 4.0 * qa * qc
+                lam = (-qb + math.sqrt(max(disc, 0.0))) / (2.0 * qa)
+            else:
+                lam = -qc / qb if qb > 0 else 0.0
+            lam = min(max(lam, 0.0), 1.0)
+            t_m = np.where(drive, t_m * lam, t_m)
+            cu = c.k_cu * t_m * t_m
+            p_ac = t_m * w_m + cu + fe + c.p0
+            p_dc = np.where(p_ac >= 0.0, p_ac / c.eta_inv, p_ac * c.eta_inv)
+        return t_m, cu, fe, p_ac, p_dc, shortfall
 
     _eta_gen = 1.0
 
