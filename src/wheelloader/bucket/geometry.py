@@ -28,11 +28,19 @@ import numpy as np
 from pydantic import ValidationInfo, field_validator
 
 from ..config import ConfigModel, quantity
+from ..constants import STEEL_DENSITY
 from ..errors import InputError
+from ..results import Result
+from ..validation import check_range
 
-__all__ = ["BucketDesign", "Bucket", "heap_volume", "fit_to_capacity", "STEEL_DENSITY"]
+__all__ = ["BucketDesign", "Bucket", "BucketSummary", "Capacity", "heap_volume", "fit_to_capacity",
+           "STEEL_DENSITY"]
 
-STEEL_DENSITY = 7850.0  # kg/m^3, structural steel
+
+def _validated_before(info: ValidationInfo, *names: str) -> dict | None:
+    """The earlier fields a cross-field check needs, or None if one of them failed (its own
+    error is reported then)."""
+    return info.data if all(k in info.data for k in names) else None
 
 
 class BucketDesign(ConfigModel):
@@ -65,8 +73,8 @@ class BucketDesign(ConfigModel):
     @field_validator("heel_radius")
     @classmethod
     def _heel_fits(cls, radius: float, info: ValidationInfo) -> float:
-        d = info.data
-        if not all(k in d for k in ("floor_length", "back_wall_height", "back_wall_angle_deg")):
+        d = _validated_before(info, "floor_length", "back_wall_height", "back_wall_angle_deg")
+        if d is None:
             return radius
         lean = math.radians(d["back_wall_angle_deg"])
         tangent = radius / math.tan(0.5 * (math.pi / 2 + lean))
@@ -78,8 +86,8 @@ class BucketDesign(ConfigModel):
     @field_validator("hinge_behind_corner")
     @classmethod
     def _wall_in_front_of_pin(cls, x: float, info: ValidationInfo) -> float:
-        d = info.data
-        if not all(k in d for k in ("back_wall_angle_deg", "hinge_above_floor", "plate_thickness")):
+        d = _validated_before(info, "back_wall_angle_deg", "hinge_above_floor", "plate_thickness")
+        if d is None:
             return x
         lean = math.radians(d["back_wall_angle_deg"])
         need = d["hinge_above_floor"] * math.tan(lean) + d["plate_thickness"]
@@ -198,6 +206,20 @@ class Capacity:
     strike_length_m: float
     struck_area_m2: float
     side_plate_correction_m3: float
+
+
+@dataclass(frozen=True)
+class BucketSummary(Result):
+    """Key figures of a bucket: ISO 7546 struck and heaped capacity [m^3], strike length b [m],
+    inner width and floor length [m], steel-shell mass [kg] and its CG (x, z) in the body frame [m]."""
+
+    struck_capacity_m3: float
+    heaped_capacity_m3: float
+    strike_length_m: float
+    inner_width_m: float
+    floor_length_m: float
+    shell_mass_kg: float
+    shell_cg_xz_m: tuple[float, float]
 
 
 class Bucket:
@@ -465,18 +487,18 @@ class Bucket:
         self.mesh(resolution).export(path, file_type="stl")
         return path
 
-    def summary(self) -> dict[str, float]:
-        """Capacities [m^3], width [m], mass [kg] and CG [m] as a JSON-able dict."""
+    def summary(self) -> BucketSummary:
+        """Capacities [m^3], width [m], mass [kg] and CG [m]; ``.to_dict()`` for a plain dict."""
         cap = self.capacity
-        return {
-            "struck_capacity_m3": cap.struck_m3,
-            "heaped_capacity_m3": cap.heaped_m3,
-            "strike_length_m": cap.strike_length_m,
-            "inner_width_m": self.design.inner_width,
-            "floor_length_m": self.design.floor_length,
-            "shell_mass_kg": self.shell_mass,
-            "shell_cg_xz_m": self.shell_cg.tolist(),
-        }
+        return BucketSummary(
+            struck_capacity_m3=cap.struck_m3,
+            heaped_capacity_m3=cap.heaped_m3,
+            strike_length_m=cap.strike_length_m,
+            inner_width_m=self.design.inner_width,
+            floor_length_m=self.design.floor_length,
+            shell_mass_kg=self.shell_mass,
+            shell_cg_xz_m=tuple(self.shell_cg.tolist()),
+        )
 
 
 def _orient_outward(verts: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -535,8 +557,7 @@ def fit_to_capacity(design: BucketDesign, target_heaped_m3: float, inner_width: 
     """
     from scipy.optimize import brentq
 
-    if not (target_heaped_m3 > 0 and math.isfinite(target_heaped_m3)):
-        raise InputError(field="target_heaped_m3", value=target_heaped_m3, allowed="must be > 0 m^3")
+    check_range("target_heaped_m3", target_heaped_m3, gt=0, unit="m^3")
     base = design.model_copy(update={"inner_width": inner_width}) if inner_width is not None else design
     names = ["back_wall_height", "heel_radius", "spill_guard_height", "side_plate_cutback",
              "hinge_above_floor", "hinge_behind_corner"]

@@ -7,13 +7,17 @@ from pathlib import Path
 
 import typer
 
+from ..constants import STEEL_DENSITY
 from ..errors import InputError
+from ..validation import check_range
 from ._common import print_json, print_table
 
 app = typer.Typer(help="Bucket geometry, Z-bar linkage and the loader catalog.", no_args_is_help=True)
 
 CLASS_HELP = "Catalog class: 3t, 5t, 7t, 9t, 12t, 15t or 35t."
 CONFIG_HELP = "Machine YAML (schema: wheelloader.bucket.MachineConfig) instead of a catalog class."
+_CLASS = typer.Option(None, "--class", help=CLASS_HELP)
+_CONFIG = typer.Option(None, "--config", help=CONFIG_HELP)
 
 
 def _machine(class_name: str | None, config: Path | None):
@@ -29,8 +33,8 @@ def _machine(class_name: str | None, config: Path | None):
 @app.command()
 def show(
     config_arg: Path | None = typer.Argument(None, metavar="[LOADER.yaml]", help=CONFIG_HELP),
-    class_name: str | None = typer.Option(None, "--class", help=CLASS_HELP),
-    config: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+    class_name: str | None = _CLASS,
+    config: Path | None = _CONFIG,
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
     out: Path | None = typer.Option(None, "--out", help="Write profile, linkage, envelope PNG and STL here."),
 ) -> None:
@@ -38,40 +42,31 @@ def show(
     if config_arg is not None and config is not None:
         raise InputError(field="LOADER.yaml/--config", value=str(config_arg), allowed="give the file once")
     machine = _machine(class_name, config_arg or config)
-    summary = machine.summary()
+    s = machine.summary()
+    files = {}
     if out is not None:
-        from ..bucket.plots import plot_envelope, plot_linkage, plot_profile
+        from ..bucket.plots import write_machine_figures
 
-        stem = machine.name
-        files = {
-            "profile_png": str(plot_profile(machine.bucket, out / f"{stem}_profile.png", title=stem)),
-            "mesh_stl": str(machine.bucket.export_stl(out / f"{stem}_bucket.stl")),
-            "linkage_png": str(plot_linkage(machine, machine.standard_strokes(),
-                                            out / f"{stem}_linkage.png")),
-            "envelope_png": str(plot_envelope(machine, out / f"{stem}_envelope.png")),
-        }
-        summary["files"] = files
+        files = write_machine_figures(machine, out)
     if json_out:
-        print_json(summary)
+        print_json({**s.to_dict(), **({"files": files} if files else {})})
         return
-    s = summary
     rows = [
-        ("struck capacity", f"{summary['struck_capacity_m3']:.3f} m3"),
-        ("heaped capacity", f"{s['heaped_capacity_m3']:.3f} m3 (spec {s['spec_capacity_m3']:.2f})"),
-        ("inner width B / depth L1", f"{s['inner_width_m']:.3f} m / {s['bucket_depth_L1_m']:.4f} m"),
-        ("shell mass", f"{summary['shell_mass_kg']:.0f} kg"),
-        ("breakout, tilt circuit", f"{summary['breakout_force_tilt_N'] / 1e3:.1f} kN"),
-        ("breakout, lift circuit", f"{summary['breakout_force_lift_N'] / 1e3:.1f} kN"),
-        ("tipping-limited breakout", f"{summary['tipping_limited_breakout_N'] / 1e3:.1f} kN"),
-        ("lift capacity", f"{summary['lift_capacity_N'] / 1e3:.1f} kN"),
-        ("hinge-pin height max", f"{summary['hinge_pin_height_max_m']:.3f} m"),
-        ("dump clearance / reach at 45 deg", f"{s['dump_clearance_m']:.3f} m / {s['dump_reach_m']:.3f} m"),
-        ("dump angle max", f"{summary['dump_angle_max_deg']:.1f} deg"),
-        ("tilt-back ground / carry", f"{s['tilt_back_ground_deg']:.1f} / {s['tilt_back_carry_deg']:.1f} deg"),
-        ("level-lift deviation", f"{summary['level_lift_deviation_deg']:.1f} deg"),
+        ("struck capacity", f"{s.struck_capacity_m3:.3f} m3"),
+        ("heaped capacity", f"{s.heaped_capacity_m3:.3f} m3 (spec {s.spec_capacity_m3:.2f})"),
+        ("inner width B / depth L1", f"{s.inner_width_m:.3f} m / {s.bucket_depth_L1_m:.4f} m"),
+        ("shell mass", f"{s.shell_mass_kg:.0f} kg"),
+        ("breakout, tilt circuit", f"{s.breakout_force_tilt_N / 1e3:.1f} kN"),
+        ("breakout, lift circuit", f"{s.breakout_force_lift_N / 1e3:.1f} kN"),
+        ("tipping-limited breakout", f"{s.tipping_limited_breakout_N / 1e3:.1f} kN"),
+        ("lift capacity", f"{s.lift_capacity_N / 1e3:.1f} kN"),
+        ("hinge-pin height max", f"{s.hinge_pin_height_max_m:.3f} m"),
+        ("dump clearance / reach at 45 deg", f"{s.dump_clearance_m:.3f} m / {s.dump_reach_m:.3f} m"),
+        ("dump angle max", f"{s.dump_angle_max_deg:.1f} deg"),
+        ("tilt-back ground / carry", f"{s.tilt_back_ground_deg:.1f} / {s.tilt_back_carry_deg:.1f} deg"),
+        ("level-lift deviation", f"{s.level_lift_deviation_deg:.1f} deg"),
     ]
-    for key, path in summary.get("files", {}).items():
-        rows.append((key, path))
+    rows += list(files.items())
     print_table(f"{machine.name}: bucket and working device", ["quantity", "value"], rows)
 
 
@@ -82,8 +77,8 @@ def linkage(
     hinge_height: float | None = typer.Option(None, "--hinge-height", help="Inverse: hinge-pin height [m]."),
     bucket_angle: float | None = typer.Option(None, "--bucket-angle",
                                               help="Inverse: floor angle [deg], + = tilted back."),
-    class_name: str | None = typer.Option(None, "--class", help=CLASS_HELP),
-    config: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+    class_name: str | None = _CLASS,
+    config: Path | None = _CONFIG,
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
     plot: Path | None = typer.Option(None, "--plot", help="Write a PNG of the linkage at this pose."),
 ) -> None:
@@ -124,27 +119,16 @@ def trajectory(
     strokes_csv: Path = typer.Argument(
         ..., help="CSV: time_s, lift_stroke_m, tilt_stroke_m, travel_m or speed_mps."),
     out: Path = typer.Option(..., "--out", help="Motion CSV: time_s, x_m, y_m, z_m, qw, qx, qy, qz."),
-    class_name: str | None = typer.Option(None, "--class", help=CLASS_HELP),
-    config: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+    class_name: str | None = _CLASS,
+    config: Path | None = _CONFIG,
     start_x: float = typer.Option(0.0, "--start-x", help="World x [m] of the machine origin at travel 0."),
     json_out: bool = typer.Option(False, "--json", help="Print a JSON summary."),
 ) -> None:
     """Bucket body-frame motion in the world (for the DEM's PrescribedMotion) from strokes."""
-    from ..bucket.trajectory import bucket_motion, read_strokes, write_motion
+    from ..bucket.trajectory import motion_from_csv
 
-    machine = _machine(class_name, config)
-    data = read_strokes(strokes_csv)
-    motion = bucket_motion(machine, data["time"], data["lift"], data["tilt"], data["travel"],
-                           start_x=start_x, source=str(strokes_csv))
-    write_motion(out, motion)
-    summary = {"class": machine.name, "rows": len(motion["time"]), "out": str(out),
-               "duration_s": float(motion["time"][-1] - motion["time"][0]),
-               "bucket_angle_range_deg": [math.degrees(float(motion["bucket_angle"].min())),
-                                          math.degrees(float(motion["bucket_angle"].max()))]}
-    if json_out:
-        print_json(summary)
-    else:
-        typer.echo(f"wrote {summary['rows']} poses to {out}")
+    summary = motion_from_csv(_machine(class_name, config), strokes_csv, out, start_x=start_x)
+    _print_summary(summary, json_out, f"wrote {summary['rows']} poses to {out}")
 
 
 @app.command()
@@ -152,27 +136,22 @@ def forces(
     wrenches_csv: Path = typer.Argument(
         ..., help="CSV: time_s, lift/tilt strokes, fx_N, fz_N, my_Nm (about the hinge pin)."),
     out: Path = typer.Option(..., "--out", help="CSV with cylinder forces [N] and pressures [Pa]."),
-    class_name: str | None = typer.Option(None, "--class", help=CLASS_HELP),
-    config: Path | None = typer.Option(None, "--config", help=CONFIG_HELP),
+    class_name: str | None = _CLASS,
+    config: Path | None = _CONFIG,
     json_out: bool = typer.Option(False, "--json", help="Print a JSON summary (peaks)."),
 ) -> None:
     """Lift and tilt cylinder forces and pressures from a time series of bucket wrenches."""
-    import numpy as np
+    from ..bucket.trajectory import forces_from_csv
 
-    from ..bucket.trajectory import FORCE_COLUMNS, cylinder_history, read_wrenches, write_forces
+    summary = forces_from_csv(_machine(class_name, config), wrenches_csv, out)
+    _print_summary(summary, json_out, f"wrote {summary['rows']} rows to {out}")
 
-    machine = _machine(class_name, config)
-    d = read_wrenches(wrenches_csv)
-    res = cylinder_history(machine, d["time_s"], d["lift_stroke_m"], d["tilt_stroke_m"],
-                           np.column_stack([d["fx_N"], d["fy_N"], d["fz_N"]]),
-                           np.column_stack([d["mx_Nm"], d["my_Nm"], d["mz_Nm"]]), source=str(wrenches_csv))
-    write_forces(out, res)
-    summary = {"class": machine.name, "rows": len(res["time_s"]), "out": str(out),
-               **{f"peak_{k}": float(np.max(np.abs(res[k]))) for k in FORCE_COLUMNS[1:]}}
+
+def _print_summary(summary: dict, json_out: bool, line: str) -> None:
     if json_out:
         print_json(summary)
     else:
-        typer.echo(f"wrote {summary['rows']} rows to {out}")
+        typer.echo(line)
 
 
 @app.command()
@@ -180,18 +159,17 @@ def capacity(
     stl: Path = typer.Argument(..., help="Bucket mesh (STL, metres, bucket body frame, no teeth)."),
     spacing: float = typer.Option(0.01, "--spacing", help="Ray grid spacing [m]."),
     inner_width: float | None = typer.Option(None, "--inner-width", help="Inner width [m], else detected."),
-    density: float = typer.Option(7850.0, "--density", help="Shell density [kg/m^3] for the mass."),
+    density: float = typer.Option(STEEL_DENSITY, "--density", help="Shell density [kg/m^3] for the mass."),
     json_out: bool = typer.Option(False, "--json", help="Print one JSON object (SI units)."),
 ) -> None:
     """ISO 7546 struck and heaped capacity of a CAD bucket mesh (ray casting), and its mass."""
-    from ..bucket import load_stl, mesh_capacity
+    from ..bucket import load_stl, mesh_capacity, shell_mass
 
-    if not (density > 0):
-        raise InputError(field="--density", value=density, allowed="must be > 0 kg/m^3")
+    check_range("--density", density, gt=0, unit="kg/m^3")
     mesh = load_stl(stl)
     out = mesh_capacity(mesh, spacing=spacing, inner_width=inner_width)
     out["watertight"] = bool(mesh.is_watertight)
-    out["shell_mass_kg"] = float(abs(mesh.volume) * density) if mesh.is_watertight else None
+    out["shell_mass_kg"] = shell_mass(mesh, density)
     out["stl"] = str(stl)
     if json_out:
         print_json(out)

@@ -4,9 +4,8 @@ Power path (paper section 6): diesel engine -> generator -> rectifier / DC bus -
 four inverters -> four wheel motors -> four hub reducers -> wheels; a fifth motor
 on the same bus drives the hydraulic pump of the working device.
 
-All parameters are SI (W, N m, rad/s, kg m^2). Losses are modelled where the
-issue asks for them: motor copper loss ~ T^2, iron/friction loss ~ |omega|, a
-constant loss; reducer and inverter as constant efficiencies applied in the
+All parameters are SI (W, N m, rad/s, kg m^2). Losses: motor copper loss ~ T^2,
+iron/friction loss ~ |omega|, a constant loss; reducer and inverter as constant efficiencies applied in the
 direction of the power flow; generator as a constant efficiency.
 """
 
@@ -18,7 +17,9 @@ import numpy as np
 from pydantic import ValidationInfo, field_validator
 
 from ..config import ConfigModel, quantity
+from ..constants import GRAVITY
 from ..errors import InputError
+from ..validation import check_range
 
 __all__ = [
     "DieselEngine",
@@ -108,8 +109,9 @@ class Inverter(ConfigModel):
 
 
 class Reducer(ConfigModel):
-    """Wheel-hub reducer: wheel torque = ratio * efficiency * motor torque when the motor drives,
-    ratio / efficiency * motor torque when the wheel drives the motor (braking)."""
+    """Wheel-hub reducer: wheel torque [N m] = ratio * efficiency * motor torque when the motor
+    drives, ratio / efficiency * motor torque when the wheel drives the motor (braking); ratio and
+    efficiency dimensionless [-]."""
 
     ratio: float = quantity(..., unit="1", gt=1, le=500, description="motor speed / wheel speed")
     efficiency: float = quantity(0.95, unit="1", gt=0, le=1, description="mechanical efficiency")
@@ -132,7 +134,7 @@ class TractionMotor(ConfigModel):
     |T| <= ``rated_power`` / |omega| (constant power) up to ``max_speed``; above it the
     torque fades linearly to zero over 5 % of ``max_speed`` (keeps the model continuous).
 
-    Losses [W] (issue 5: copper ~ T^2, iron/friction ~ speed, a constant), expressed as
+    Losses [W] (copper ~ T^2, iron/friction ~ speed, a constant), expressed as
     fractions of the rated power so that re-rated motors keep the shape of their map:
     P_cu = f_cu P (T/T_peak)^2, P_fe = f_fe P |omega|/omega_max, P_0 = f_0 P.
     """
@@ -243,13 +245,11 @@ class PumpMotor(ConfigModel):
     working_device_mass: float = quantity(..., unit="kg", ge=0, le=1e6,
                                           description="effective lifted mass of arms and bucket")
 
-    def lift_power(self, payload: float, lift_height: float, duration: float, g: float = 9.81) -> float:
+    def lift_power(self, payload: float, lift_height: float, duration: float, g: float = GRAVITY) -> float:
         """Electrical power [W] to lift ``payload`` [kg] + the device by ``lift_height`` [m] in
         ``duration`` [s]; raises InputError if it exceeds the pump motor rating."""
-        if duration <= 0:
-            raise InputError(field="duration", value=duration, allowed="must be > 0 s")
-        if payload < 0:
-            raise InputError(field="payload", value=payload, allowed="must be >= 0 kg")
+        check_range("duration", duration, gt=0, unit="s")
+        check_range("payload", payload, ge=0, unit="kg")
         hydraulic = (payload + self.working_device_mass) * g * max(lift_height, 0.0) / duration
         p = hydraulic / (self.hydraulic_efficiency * self.motor_efficiency)
         if p > self.rated_power * (1 + 1e-9):

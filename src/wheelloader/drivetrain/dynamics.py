@@ -37,18 +37,17 @@ import pandas as pd
 from scipy.integrate import solve_ivp
 
 from ..errors import InputError, SimulationError
+from ..validation import check_range
 from .components import torque_envelope
 from .scenarios import Phase, Scenario
 from .strategies import Strategy, StrategyContext, make_strategy
+from .summary import ENERGY_TERMS, WHEELS, RunSummary, energy_balance, peak, summarize
 from .tyre import Ground, regularised_slip
 from .vehicle import GRAVITY, Vehicle, axle_loads
 
 __all__ = ["simulate", "simulate_wheel", "peak", "named_scenario", "SCENARIO_NAMES", "WHEELS", "ENERGY_TERMS",
-           "energy_balance", "summarize"]
+           "energy_balance", "summarize", "RunSummary"]
 
-WHEELS = ("fl", "fr", "rl", "rr")
-ENERGY_TERMS = ("dc_traction", "rolling", "slip", "shovel", "grade", "copper", "iron", "constant",
-                "reducer", "inverter", "pump", "generator_out", "resistor", "shortfall")
 _N_DYN = 7
 _USE_SPARSITY = True   # finite-difference Jacobian only over the 7 dynamic states
 _METHOD = "BDF"        # stiff, variable-order; Radau gives the same results, ~2x slower
@@ -177,31 +176,8 @@ class _PhaseModel:
         t_m = np.where(motoring, t_w_dem / (c.ratio * c.eta_g), t_w_dem * c.eta_g / c.ratio)
         t_m = np.clip(t_m, -lim_m, lim_m)
 
-        # DC bus: pump first, traction scaled to what the genset has left
         p_pump = ph.pump_power
-        cu = c.k_cu * t_m * t_m
-        fe = c.k_fe * np.abs(w_m)
-        p_ac = t_m * w_m + cu + fe + c.p0
-        p_dc = np.where(p_ac >= 0.0, p_ac / c.eta_inv, p_ac * c.eta_inv)
-        demand = float(p_dc.sum()) + p_pump
-        shortfall = max(demand - c.genset, 0.0)
-        if shortfall > 0.0:
-            drive = (t_m * w_m > 0.0)
-            avail = c.genset - p_pump
-            qa = float((c.k_cu * t_m * t_m)[drive].sum()) / c.eta_inv
-            qb = float((t_m * w_m)[drive].sum()) / c.eta_inv
-            fixed = float(((fe + c.p0) / c.eta_inv)[drive].sum() + p_dc[~drive].sum())
-            qc = fixed - avail
-            if qa > 0.0:
-                disc = qb * qb - 4.0 * qa * qc
-                lam = (-qb + math.sqrt(max(disc, 0.0))) / (2.0 * qa)
-            else:
-                lam = -qc / qb if qb > 0 else 0.0
-            lam = min(max(lam, 0.0), 1.0)
-            t_m = np.where(drive, t_m * lam, t_m)
-            cu = c.k_cu * t_m * t_m
-            p_ac = t_m * w_m + cu + fe + c.p0
-            p_dc = np.where(p_ac >= 0.0, p_ac / c.eta_inv, p_ac * c.eta_inv)
+        t_m, cu, fe, p_ac, p_dc, shortfall = self._bus_limited(t_m, w_m, p_pump)
         motoring = t_m * w_m >= 0.0
         t_w = np.where(motoring, t_m * c.ratio * c.eta_g, t_m * c.ratio / c.eta_g)
 
@@ -229,21 +205,10 @@ class _PhaseModel:
         dy[1] = acc
         dy[2:6] = dw
         dy[6] = (acc - a_f) / _ACCEL_FILTER_TAU
-        e = dy[_N_DYN:]
-        e[0] = float(p_dc.sum())
-        e[1] = roll * v
-        e[2] = p_slip
-        e[3] = f_h * v
-        e[4] = (self.m + fill) * self.gt * v
-        e[5] = float(cu.sum())
-        e[6] = float(fe.sum())
-        e[7] = float(c.p0.sum())
-        e[8] = float((p_mech - p_wheel).sum())
-        e[9] = float((p_dc - p_ac).sum())
-        e[10] = p_pump
-        e[11] = gen_out
-        e[12] = resistor
-        e[13] = shortfall
+        # the powers whose integrals are the ENERGY_TERMS, in that order
+        dy[_N_DYN:] = (float(p_dc.sum()), roll * v, p_slip, f_h * v, (self.m + fill) * self.gt * v,
+                       float(cu.sum()), float(fe.sum()), float(c.p0.sum()), float((p_mech - p_wheel).sum()),
+                       float((p_dc - p_ac).sum()), p_pump, gen_out, resistor, shortfall)
         if not full:
             return dy
         f_env = float(lim_w.sum()) / c.r
@@ -268,17 +233,47 @@ class _PhaseModel:
         }
         tot = float(t_w.sum())
         diag["front_torque_share"] = float(t_w[:2].sum()) / tot if abs(tot) > 1e-6 else math.nan
+        per_wheel = {"wheel_torque_{}_Nm": t_w, "motor_torque_{}_Nm": t_m, "wheel_speed_{}_rad_s": w,
+                     "motor_speed_{}_rad_s": w_m, "slip_{}": s, "normal_load_{}_N": n,
+                     "motor_mech_power_{}_W": p_mech, "motor_elec_power_{}_W": p_ac,
+                     "inverter_dc_power_{}_W": p_dc}
         for j, name in enumerate(WHEELS):
-            diag[f"wheel_torque_{name}_Nm"] = float(t_w[j])
-            diag[f"motor_torque_{name}_Nm"] = float(t_m[j])
-            diag[f"wheel_speed_{name}_rad_s"] = float(w[j])
-            diag[f"motor_speed_{name}_rad_s"] = float(w_m[j])
-            diag[f"slip_{name}"] = float(s[j])
-            diag[f"normal_load_{name}_N"] = float(n[j])
-            diag[f"motor_mech_power_{name}_W"] = float(p_mech[j])
-            diag[f"motor_elec_power_{name}_W"] = float(p_ac[j])
-            diag[f"inverter_dc_power_{name}_W"] = float(p_dc[j])
+            for column, values in per_wheel.items():
+                diag[column.format(name)] = float(values[j])
         return dy, diag
+
+    def _bus_limited(self, t_m: np.ndarray, w_m: np.ndarray, p_pump: float):
+        """DC bus: pump first, traction scaled to what the genset has left.
+
+        Returns the motor torques [N m] (motoring ones scaled by one factor if the demand
+        exceeds the genset), copper and iron losses, terminal and DC powers [W] per motor, and
+        the power shortfall [W] (0 when the genset covers the demand).
+        """
+        c = self.c
+        cu = c.k_cu * t_m * t_m
+        fe = c.k_fe * np.abs(w_m)
+        p_ac = t_m * w_m + cu + fe + c.p0
+        p_dc = np.where(p_ac >= 0.0, p_ac / c.eta_inv, p_ac * c.eta_inv)
+        demand = float(p_dc.sum()) + p_pump
+        shortfall = max(demand - c.genset, 0.0)
+        if shortfall > 0.0:
+            drive = (t_m * w_m > 0.0)
+            avail = c.genset - p_pump
+            qa = float((c.k_cu * t_m * t_m)[drive].sum()) / c.eta_inv
+            qb = float((t_m * w_m)[drive].sum()) / c.eta_inv
+            fixed = float(((fe + c.p0) / c.eta_inv)[drive].sum() + p_dc[~drive].sum())
+            qc = fixed - avail
+            if qa > 0.0:
+                disc = qb * qb - 4.0 * qa * qc
+                lam = (-qb + math.sqrt(max(disc, 0.0))) / (2.0 * qa)
+            else:
+                lam = -qc / qb if qb > 0 else 0.0
+            lam = min(max(lam, 0.0), 1.0)
+            t_m = np.where(drive, t_m * lam, t_m)
+            cu = c.k_cu * t_m * t_m
+            p_ac = t_m * w_m + cu + fe + c.p0
+            p_dc = np.where(p_ac >= 0.0, p_ac / c.eta_inv, p_ac * c.eta_inv)
+        return t_m, cu, fe, p_ac, p_dc, shortfall
 
     _eta_gen = 1.0
 
@@ -320,18 +315,16 @@ def simulate(vehicle: Vehicle, scenario: Scenario | str, strategy: Strategy | st
     ``motor_mech_power_<w>_W``, ``motor_elec_power_<w>_W`` (w in fl, fr, rl, rr), ``bus_power_W``,
     ``loss_copper_W``, ``loss_iron_W``, ``loss_constant_W``, ``loss_reducer_W``,
     ``loss_inverter_W``, ``slip_power_W``, the traction demand and limit per axle, and the
-    running energies ``E_<term>_J`` and ``E_kinetic_J``. ``df.attrs["summary"]`` holds
-    :func:`summarize`.
+    running energies ``E_<term>_J`` and ``E_kinetic_J``. ``df.attrs["summary"]`` holds the
+    :class:`~.summary.RunSummary` of :func:`summarize`.
     """
     if isinstance(strategy, str):
         strategy = make_strategy(strategy)
     if isinstance(scenario, str):
         scenario = named_scenario(vehicle, scenario)
-    if not (0.0 < dt <= 1.0):
-        raise InputError(field="dt", value=dt, allowed="must be in (0, 1] s")
+    check_range("dt", dt, gt=0.0, le=1.0, unit="s")
     max_step = 5.0 * dt if max_step is None else max_step
-    if not max_step > 0:
-        raise InputError(field="max_step", value=max_step, allowed="must be > 0 s")
+    check_range("max_step", max_step, gt=0, unit="s")
     ground = vehicle.ground_model(scenario.ground)
     c = _Consts.build(vehicle, ground)
     n_state = _N_DYN + len(ENERGY_TERMS)
@@ -392,107 +385,6 @@ def simulate(vehicle: Vehicle, scenario: Scenario | str, strategy: Strategy | st
     out.attrs["scenario"] = scenario.name
     out.attrs["strategy"] = strategy.display_name
     out.attrs["summary"] = summarize(out, vehicle)
-    return out
-
-
-def energy_balance(df: pd.DataFrame) -> dict:
-    """Energy terms [J] of the run and the relative balance error.
-
-    error = |E_dc - (dKE + grade + rolling + slip + shovel + losses)| / (sum of |terms|).
-    dKE sums the kinetic-energy change of each phase (the mass changes between phases at
-    standstill when the bucket is filled or dumped).
-    """
-    last = df.iloc[-1]
-    dke = sum(p["ke_end_J"] - p["ke_start_J"] for p in df.attrs.get("phases", []))
-    terms = {name: float(last[f"E_{name}_J"]) for name in ENERGY_TERMS}
-    sinks = {"kinetic": dke, "grade": terms["grade"], "rolling": terms["rolling"], "slip": terms["slip"],
-             "shovel": terms["shovel"], "copper": terms["copper"], "iron": terms["iron"],
-             "constant": terms["constant"], "reducer": terms["reducer"], "inverter": terms["inverter"]}
-    lhs = terms["dc_traction"]
-    rhs = sum(sinks.values())
-    scale = abs(lhs) + sum(abs(x) for x in sinks.values())
-    return {"electrical_in_J": lhs, "sinks_J": sinks, "residual_J": lhs - rhs,
-            "relative_error": abs(lhs - rhs) / scale if scale > 0 else 0.0}
-
-
-def peak(values: pd.Series | np.ndarray) -> float:
-    """Maximum of a sampled signal, refined by a parabola through the largest sample and its
-    neighbours (so that a peak between two output samples is not under-read)."""
-    y = np.asarray(values, dtype=float)
-    j = int(np.argmax(y))
-    if 0 < j < y.size - 1:
-        y0, y1, y2 = y[j - 1], y[j], y[j + 1]
-        curv = y0 - 2.0 * y1 + y2
-        if curv < 0.0:
-            return float(y1 - 0.125 * (y2 - y0) ** 2 / curv)
-    return float(y[j])
-
-
-def summarize(df: pd.DataFrame, vehicle: Vehicle) -> dict:
-    """Key numbers of a run (SI): peaks per motor, slips, shares, energies, stall flag."""
-    tot = df[[f"wheel_torque_{w}_Nm" for w in WHEELS]].sum(axis=1)
-    i_pk = int(tot.idxmax())
-    share = float(df.loc[i_pk, "front_torque_share"])
-    out: dict = {
-        "front_torque_share": share,
-        "peak_tractive_force_N": float(tot.max()) / vehicle.tyre.rolling_radius,
-        "time_of_peak_tractive_effort_s": float(df.loc[i_pk, "time_s"]),
-        "peak_motor_power_W": {w: peak(df[f"motor_mech_power_{w}_W"]) for w in WHEELS},
-        "peak_motor_elec_power_W": {w: peak(df[f"motor_elec_power_{w}_W"]) for w in WHEELS},
-        "peak_motor_torque_Nm": {w: peak(df[f"motor_torque_{w}_Nm"].abs()) for w in WHEELS},
-        "max_slip_front": float(df[["slip_fl", "slip_fr"]].abs().max().max()),
-        "max_slip_rear": float(df[["slip_rl", "slip_rr"]].abs().max().max()),
-        "peak_total_motor_power_W": peak(df[[f"motor_mech_power_{w}_W" for w in WHEELS]].sum(axis=1)),
-        "peak_bus_power_W": peak(df["bus_power_W"]),
-        "peak_engine_power_W": peak(df["engine_power_W"]),
-        "mean_engine_power_W": float(np.trapezoid(df["engine_power_W"], df["time_s"])
-                                     / max(df["time_s"].iloc[-1] - df["time_s"].iloc[0], 1e-12)),
-        "slip_energy_J": float(df["E_slip_J"].iloc[-1]),
-        "shortfall_energy_J": float(df["E_shortfall_J"].iloc[-1]),
-        "max_shortfall_W": float(df["shortfall_W"].max()),
-        "duration_s": float(df["time_s"].iloc[-1] - df["time_s"].iloc[0]),
-    }
-    bal = energy_balance(df)
-    out["energy_balance_error"] = bal["relative_error"]
-    out["energy_terms_J"] = {"electrical_in": bal["electrical_in_J"], **bal["sinks_J"]}
-    # shovel phases: insertion reached? stall?
-    shovel_phases = [p for p in df.attrs.get("phases", []) if p.get("shovel")]
-    if shovel_phases:
-        p = shovel_phases[0]
-        sel = df["phase"] == p["name"]
-        ins = float(df.loc[sel, "insertion_m"].max())
-        target = p["target_insertion_m"]
-        seg = df.loc[sel]
-        # stalled: for at least 1 s the loader could not mobilise the pile's resistance (it was held
-        # at creep speed, below the regularisation speed of the pile reaction) or the insertion ended short
-        held = ((seg["shovel_force_N"] < 0.95 * seg["shovel_force_available_N"])
-                & (seg["speed_m_s"] < 0.05)).to_numpy()
-        t_seg = seg["time_s"].to_numpy()
-        longest, start = 0.0, None
-        for j, flag in enumerate(held):
-            if flag and start is None:
-                start = t_seg[j]
-            if start is not None:
-                longest = max(longest, t_seg[j] - start)
-                if not flag:
-                    start = None
-        reached = target is not None and ins >= target - 1e-6
-        out["insertion_m"] = ins
-        out["target_insertion_m"] = target
-        out["stalled_time_s"] = float(longest)
-        # (a time history has no target depth: there, being held by the pile at its end also counts)
-        out["stalled"] = bool(longest >= 1.0 or bool(held[-1]) or (target is not None and not reached))
-        out["peak_shovel_force_N"] = float(seg["shovel_force_N"].max())
-        out["insertion_time_s"] = float(p["duration_s"])
-        slip_f = seg[["slip_fl", "slip_fr"]].abs().max(axis=1)
-        slip_r = seg[["slip_rl", "slip_rr"]].abs().max(axis=1)
-        out["shovel_max_slip_front"] = float(slip_f.max())
-        out["shovel_max_slip_rear"] = float(slip_r.max())
-        out["shovel_slip_energy_J"] = float(seg["E_slip_J"].iloc[-1] - seg["E_slip_J"].iloc[0])
-        util_f = seg["tractive_force_front_N"] / seg["traction_limit_front_N"]
-        util_r = seg["tractive_force_rear_N"] / seg["traction_limit_rear_N"]
-        out["max_adhesion_use_front"] = float(util_f.max())
-        out["max_adhesion_use_rear"] = float(util_r.max())
     return out
 
 
