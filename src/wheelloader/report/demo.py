@@ -67,9 +67,9 @@ def _dem_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> Any:
 
 
 def _dem_mesh_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> Any:
-    from ..dem.mesh import demo_stage
+    from ..dem.demo import mesh_demo_stage
 
-    return demo_stage(out_dir, quick=quick)
+    return mesh_demo_stage(out_dir, quick=quick)
 
 
 def _power_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> Any:
