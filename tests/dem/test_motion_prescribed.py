@@ -183,3 +183,47 @@ def test_tabulate_a_callable() -> None:
     np.testing.assert_allclose(v[0], np.cos(0.77), atol=1e-6)  # cubic spline of sin, h = 0.025
     with pytest.raises(InputError):
         table.tabulate(1.0, 0.0, 5)
+
+
+def test_callable_window_equals_one_time_at_a_time_and_the_analytic_rate() -> None:
+    axis = np.array([1.0, 2.0, 2.0]) / 3.0
+    rate, v0 = 1.7, np.array([0.3, -0.4, 0.2])
+
+    def func(t: float):
+        return v0 * t + 0.01 * np.sin(t), _axis_angle_quat(axis, rate * t)[0] * 3.0  # not normalised
+
+    m = PrescribedMotion.from_callable(func)
+    times = np.linspace(0.0, 0.5, 41)
+    pos, q = m.poses(times)
+    v, w = m.velocities(times)
+    for k, t in enumerate(times):  # a window gives the bits of single evaluations
+        p1, q1 = m.pose(t)
+        v1, w1 = m.velocity(t)
+        np.testing.assert_array_equal(pos[k], p1)
+        np.testing.assert_array_equal(q[k], q1)
+        np.testing.assert_array_equal(v[k], v1)
+        np.testing.assert_array_equal(w[k], w1)
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-15)
+    np.testing.assert_allclose(v, v0 + 0.01 * np.cos(times)[:, None], atol=1e-8)
+    np.testing.assert_allclose(w, np.tile(rate * axis, (times.size, 1)), atol=1e-8)
+
+
+@pytest.mark.parametrize(
+    ("bad", "match"),
+    [
+        (lambda t: ([0.0, 0.0, np.nan], [1.0, 0, 0, 0]), "position"),
+        (lambda t: ([0.0, 0.0, 0.0], [0.0, 0, 0, 0]), "quaternion"),
+        (lambda t: ([0.0, 0.0], [1.0, 0, 0, 0]), "position"),
+        (lambda t: ([0.0, 0.0, 0.0], [1.0, 0, 0]), "quaternion"),
+        (lambda t: 5.0, "return"),
+    ],
+)
+def test_a_bad_callable_value_in_a_window_names_its_time(bad, match) -> None:
+    def func(t: float):
+        return bad(t) if t > 0.25 else ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0])
+
+    m = PrescribedMotion.from_callable(func)
+    with pytest.raises(InputError, match=match) as info:
+        m.poses(np.linspace(0.0, 0.5, 5))
+    if match != "return":
+        assert "0.375" in info.value.field  # the first bad time of the window

@@ -400,6 +400,36 @@ class PrescribedMotion:
             raise InputError(field=f"motion func({t!r}) quaternion", value=quat, allowed="must be 4 numbers")
         return pos, quat
 
+    def _call_func_many(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`_call_func` at each of ``times`` ``(k,)`` [s]: the callable once per time, then
+        one vectorised check and normalisation (same values and errors as one call at a time)."""
+        assert self._func is not None
+        k = times.size
+        pos = np.empty((k, 3))
+        quat = np.empty((k, 4))
+        for i, ti in enumerate(times.tolist()):
+            out = self._func(ti)
+            try:
+                p, q = out
+                p = np.asarray(p, dtype=np.float64)
+                q = np.asarray(q, dtype=np.float64)
+            except (TypeError, ValueError):
+                p = q = None
+            if p is None or q is None or p.shape != (3,) or q.shape != (4,):
+                self._call_func(ti)  # raises the error of this time
+                raise InputError(
+                    field=f"motion func({ti!r})", value=type(out).__name__,
+                    allowed="must return (position (3,), quaternion (4,)), the same on every call",
+                )
+            pos[i] = p
+            quat[i] = q
+        bad = ~np.isfinite(pos).all(axis=1) | ~np.isfinite(quat).all(axis=1)
+        norm = np.linalg.norm(quat, axis=-1, keepdims=True)
+        bad |= norm[:, 0] < 1e-12
+        if np.any(bad):
+            self._call_func(float(times[np.argmax(bad)]))  # raises the error of the first bad time
+        return pos, quat / norm
+
     def poses(self, times: Any) -> tuple[np.ndarray, np.ndarray]:
         """Poses at ``times`` ``(k,)`` [s]: positions ``(k, 3)`` [m], unit quaternions ``(k, 4)`` w-x-y-z.
 
@@ -410,11 +440,7 @@ class PrescribedMotion:
         if tq.ndim != 1 or not np.all(np.isfinite(tq)):
             raise InputError(field="times", value=times, allowed="must be finite times [s] (scalar or 1-D)")
         if self._func is not None:
-            pos = np.empty((tq.size, 3))
-            quat = np.empty((tq.size, 4))
-            for i, ti in enumerate(tq):
-                pos[i], quat[i] = self._call_func(ti)
-            return pos, quat
+            return self._call_func_many(tq)
         if self._position_spline is None:
             return (
                 np.repeat(self._positions, tq.size, axis=0),
@@ -438,19 +464,20 @@ class PrescribedMotion:
         v = np.zeros((tq.size, 3))
         w = np.zeros((tq.size, 3))
         if self._func is not None:
-            for i, ti in enumerate(tq):
-                if self._velocity_func is not None:
+            if self._velocity_func is not None:
+                for i, ti in enumerate(tq):
                     vi, wi = self._velocity_func(float(ti))
                     v[i] = np.asarray(vi, dtype=np.float64)
                     w[i] = np.asarray(wi, dtype=np.float64)
-                    continue
-                h = self._fd_step
-                xp, qp = self._call_func(ti + h)
-                xm, qm = self._call_func(ti - h)
-                v[i] = (xp - xm) / (2.0 * h)
-                # world-frame rate: R(t+h) R(t-h)^T = exp(2 h [omega]) + O(h^3)
-                rel = _rotation_from_wxyz(qp) * _rotation_from_wxyz(qm).inv()
-                w[i] = rel.as_rotvec() / (2.0 * h)
+                return v, w
+            h = self._fd_step
+            xp, qp = self._call_func_many(tq + h)
+            xm, qm = self._call_func_many(tq - h)
+            v[:] = (xp - xm) / (2.0 * h)
+            # world-frame rate: R(t+h) R(t-h)^T = exp(2 h [omega]) + O(h^3); scipy's batched
+            # rotations give the same bits as one rotation at a time
+            rel = _rotation_from_wxyz(qp) * _rotation_from_wxyz(qm).inv()
+            w[:] = np.asarray(rel.as_rotvec(), dtype=np.float64).reshape(tq.size, 3) / (2.0 * h)
             return v, w
         if self._position_spline is None:
             return v, w

@@ -39,6 +39,25 @@ __all__ = ["Box", "Plane", "ForceHistory", "Simulation"]
 
 CHECKPOINT_FORMAT = "wheelloader-dem-1"
 
+#: Steps of mesh poses tabulated at once; one call of the compiled loop never runs past its
+#: window, so the cost of moving meshes is linear in the steps run (and memory bounded).
+MESH_WINDOW_STEPS = 500
+
+
+@dataclass
+class _PoseWindow:
+    """Mesh poses, velocities and sensor reference points for the steps ``first .. first + len - 1``."""
+
+    key: tuple[Any, ...]
+    first: int
+    pose: np.ndarray
+    vel: np.ndarray
+    ref: np.ndarray
+
+    @property
+    def end(self) -> int:
+        return self.first + self.pose.shape[0]
+
 
 def _vec3(name: str, value: Any) -> np.ndarray:
     try:
@@ -400,6 +419,7 @@ class Simulation:
         self._cand_off = np.zeros(1, dtype=np.int64)
         self._cand_tri = np.zeros(0, dtype=np.int64)
         self._mesh_contacts = 0
+        self._pose_window: _PoseWindow | None = None
         self._fbuf: np.ndarray | None = None
         self._tbuf: np.ndarray | None = None
         self._use_hr = False
@@ -1031,23 +1051,13 @@ class Simulation:
             self._flags[K.F_MESH_POSED] = 0
             self._flags[K.F_MESH_REBUILD] = 1
         g = self._mesh_geom
-        S = nsteps if M else 0
-        pose = np.zeros((S, M, 7))
-        vel = np.zeros((S, M, 6))
-        ref = np.zeros((S, M, 3))
-        moving = np.array([m.motion is not None for m in self.meshes], dtype=np.bool_)
         if M:
-            times = self._t_ref + (self.step_count + 1 + np.arange(S) - self._step_ref) * dt
-            for k, mesh in enumerate(self.meshes):
-                if mesh.motion is None:
-                    pose[:, k, 3] = 1.0
-                    ref[:, k] = mesh.reference_point
-                    continue
-                x, q = mesh.motion.poses(times)
-                v, w = mesh.motion.velocities(times)
-                pose[:, k, :3], pose[:, k, 3:] = x, q
-                vel[:, k, :3], vel[:, k, 3:] = v, w
-                ref[:, k] = x + np.einsum("kij,j->ki", quat_to_matrix(q), mesh.reference_point)
+            win = self._mesh_poses(nsteps, dt)
+            rows = slice(self.step_count - win.first, self.step_count - win.first + nsteps)
+            pose, vel, ref = win.pose[rows], win.vel[rows], win.ref[rows]
+        else:
+            pose, vel, ref = np.zeros((0, 0, 7)), np.zeros((0, 0, 6)), np.zeros((0, 0, 3))
+        moving = np.array([m.motion is not None for m in self.meshes], dtype=np.bool_)
         n = self._s["uid"].shape[0]
         mc = self._mc if M else self._empty_mesh_slots(0)
         if self._cand_off.shape[0] != n + 1:
@@ -1082,6 +1092,46 @@ class Simulation:
             np.zeros((TT, KS, 3)),
             np.zeros(max(TT, 1), dtype=np.int64),
         )
+
+    def _pose_key(self, dt: float) -> tuple[Any, ...]:
+        return (dt, self._t_ref, self._step_ref, tuple((m, m.motion, m.reference_point.tobytes())
+                                                        for m in self.meshes))
+
+    def _pose_window_steps(self, nsteps: int, dt: float) -> int:
+        """Steps the next compiled call may run: at most to the end of the tabulated pose window."""
+        if not self.meshes:
+            return nsteps
+        win = self._pose_window
+        if win is not None and win.key == self._pose_key(dt) and win.first <= self.step_count < win.end:
+            return min(nsteps, win.end - self.step_count)
+        return min(nsteps, MESH_WINDOW_STEPS)
+
+    def _mesh_poses(self, nsteps: int, dt: float) -> _PoseWindow:
+        """The pose window holding steps ``step_count .. step_count + nsteps - 1`` (tabulated anew
+        only when the last one does not; an early return of the compiled loop reuses it)."""
+        key = self._pose_key(dt)
+        win = self._pose_window
+        if win is not None and win.key == key and win.first <= self.step_count and (
+            self.step_count + nsteps <= win.end
+        ):
+            return win
+        S, M = nsteps, len(self.meshes)
+        pose = np.zeros((S, M, 7))
+        vel = np.zeros((S, M, 6))
+        ref = np.zeros((S, M, 3))
+        times = self._t_ref + (self.step_count + 1 + np.arange(S) - self._step_ref) * dt
+        for k, mesh in enumerate(self.meshes):
+            if mesh.motion is None:
+                pose[:, k, 3] = 1.0
+                ref[:, k] = mesh.reference_point
+                continue
+            x, q = mesh.motion.poses(times)
+            v, w = mesh.motion.velocities(times)
+            pose[:, k, :3], pose[:, k, 3:] = x, q
+            vel[:, k, :3], vel[:, k, 3:] = v, w
+            ref[:, k] = x + np.einsum("kij,j->ki", quat_to_matrix(q), mesh.reference_point)
+        self._pose_window = _PoseWindow(key, self.step_count, pose, vel, ref)
+        return self._pose_window
 
     @property
     def walls(self) -> list[Any]:
@@ -1212,7 +1262,19 @@ class Simulation:
         return best
 
     def _run_kernel(self, nsteps: int, dt: float) -> int:
-        """One call of the compiled loop (stops early for housekeeping or an error)."""
+        """Calls of the compiled loop, one per mesh pose window, until ``nsteps`` steps are done
+        or a call stops early for housekeeping (done here; returns the steps done) or an error."""
+        done = 0
+        while done < nsteps:
+            window = self._pose_window_steps(nsteps - done, dt)
+            k, status = self._run_window(window, dt)
+            done += k
+            if status != K.STATUS_DONE:
+                break
+        return done
+
+    def _run_window(self, nsteps: int, dt: float) -> tuple[int, int]:
+        """One call of the compiled loop: (steps done, status)."""
         self._ensure_buffers()
         tab = self._get_tables()
         s, b, a, sp = self._s, self._b, self._list, self._spare
@@ -1340,7 +1402,7 @@ class Simulation:
             self._raise_error(err_out)
         if status == K.STATUS_HOUSEKEEPING:
             self._housekeeping()
-        return done
+        return done, status
 
     def _raise_error(self, err_out: np.ndarray) -> None:
         step, idx, kind = (int(v) for v in err_out)
