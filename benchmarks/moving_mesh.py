@@ -2,7 +2,7 @@
 """Moving-mesh cost: linear in the steps run, and a callable motion about as cheap as a table.
 
 The case: a settled bed of soft spheres (r = 3 mm) in a closed box of planes, two square
-plate meshes (gates) oscillating through the top of the bed, and a column of spheres thrown
+plate meshes (gates) oscillating through the top of the bed, and a layer of spheres thrown
 upwards that leave the box through its open top one after the other, so the compiled loop
 returns early for housekeeping (a removal) again and again during the run.
 
@@ -37,7 +37,6 @@ DT = 4e-5  # s
 SETTLE_STEPS = 3000
 AMPLITUDE = 0.015  # m, gate stroke
 PERIOD = 0.2  # s, gate period
-THROWN = 300  # spheres thrown out through the top
 
 
 def _gate_pose(phase: float, z: float):
@@ -64,7 +63,7 @@ def _plate(size: float, n: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def build(spheres: int, threads: int, callable_motion: bool, horizon_s: float) -> tuple[Any, Any]:
-    """The settled bed with two gates and the thrown column, ready to be timed."""
+    """The settled bed with two gates and the thrown layer, ready to be timed."""
     from wheelloader import dem
 
     glass = dem.Material("glass", density=2500.0, poisson_ratio=0.3, youngs_modulus=5e6)
@@ -88,13 +87,13 @@ def build(spheres: int, threads: int, callable_motion: bool, horizon_s: float) -
     sim.add_spheres(pos, RADIUS, glass)
     sim.step(SETTLE_STEPS)
     bed_top = float(sim.particles.positions[:, 2].max())
-    # the column: one sphere per cell above the bed, each thrown to leave the top at its own time
-    z0 = np.full(THROWN, bed_top + 3 * RADIUS) + s * (np.arange(THROWN) // 4)
-    keep = z0 < TOP - 2 * RADIUS
-    z0 = z0[keep]
-    m = z0.size
-    xy = np.column_stack([0.1 * WIDTH + s * (np.arange(m) % 2), 0.1 * WIDTH + s * (np.arange(m) // 2 % 2)])
-    t_exit = np.linspace(1.0, 0.05, m) * horizon_s  # the highest leaves first
+    # one layer above the bed, each sphere thrown straight up to leave the open top at its own
+    # time (evenly spread over the horizon; separate columns, so they do not collide)
+    g = (np.arange(n_side) + 0.5) * s
+    xy = np.array([(x, y) for x in g for y in g])
+    m = xy.shape[0]
+    z0 = np.full(m, bed_top + 3 * RADIUS)
+    t_exit = np.random.default_rng(1).permutation(np.linspace(0.1, 1.0, m)) * horizon_s
     vz = (TOP - z0 + 0.5 * 9.81 * t_exit**2) / t_exit
     vel = np.column_stack([np.zeros(m), np.zeros(m), vz])
     sim.add_spheres(np.column_stack([xy, z0]), RADIUS, glass, velocities=vel)
@@ -128,7 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     T = a.steps
     horizon = 4 * T
-    timed_run(50, 200, a.threads, True, 100)  # compile the kernels
+    timed_run(50, 200, a.threads, True, 4000)  # compile the kernels
     runs: dict[str, list[dict]] = {"T": [], "4T": [], "callable": [], "table": []}
     for _ in range(a.repeats):  # interleaved, medians: the CPU may be shared
         runs["T"].append(timed_run(T, a.spheres, a.threads, True, horizon))

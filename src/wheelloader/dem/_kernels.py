@@ -29,6 +29,8 @@ import numpy as np
 from numba import njit, prange
 
 from ._cache import invalidate_stale_kernel_cache
+from ._contact_kernels import _other_rolling_wall, quat_to_matrix
+from ._mesh_kernels import max_corner_move2, mesh_forces, pose_triangles
 from .contact import (
     ROLL_CDT,
     ROLL_EDEM_STANDARD,
@@ -38,6 +40,8 @@ from .contact import (
     rolling_torque_constant,
     rolling_torque_epsd,
 )
+from .mesh import mesh_candidates
+from .state import ChunkResult, NeighbourList
 
 invalidate_stale_kernel_cache()
 
@@ -86,22 +90,6 @@ def _cell_coord(x, lo, inv_cs, nc, per, length):
     if c >= nc:
         c = nc - 1
     return c
-
-
-@njit(inline="always", cache=True)
-def quat_to_matrix(q0, q1, q2, q3):
-    """Rotation matrix entries (row-major) of the unit quaternion (w, x, y, z)."""
-    return (
-        1.0 - 2.0 * (q2 * q2 + q3 * q3),
-        2.0 * (q1 * q2 - q0 * q3),
-        2.0 * (q1 * q3 + q0 * q2),
-        2.0 * (q1 * q2 + q0 * q3),
-        1.0 - 2.0 * (q1 * q1 + q3 * q3),
-        2.0 * (q2 * q3 - q0 * q1),
-        2.0 * (q1 * q3 - q0 * q2),
-        2.0 * (q2 * q3 + q0 * q1),
-        1.0 - 2.0 * (q1 * q1 + q2 * q2),
-    )
 
 
 @njit(inline="always", cache=True)
@@ -897,94 +885,6 @@ def pair_forces(
         touched[t, 1] = np.int64(hi)
 
 
-@njit(cache=True)
-def wall_contact(
-    ht3,
-    hr3,
-    ha,
-    hb,
-    px,
-    py,
-    pz,
-    nx,
-    ny,
-    nz,
-    overlap,
-    ri,
-    vix,
-    viy,
-    viz,
-    wix,
-    wiy,
-    wiz,
-    wvx,
-    wvy,
-    wvz,
-    wwx,
-    wwy,
-    wwz,
-    m_i,
-    i_i,
-    e_star,
-    g_star,
-    c_n,
-    ratio_t,
-    mu_s,
-    mu_r,
-    eta_r,
-    model,
-    dt,
-):
-    """Force and torque on a sphere touching a wall (R* = R_i, m* = m_i).
-
-    The contact's tangential history is ``ht3[ha, hb]`` (3,) [m] and its epsd rolling torque
-    ``hr3[ha, hb]`` [N m], both updated in place (indices, not views: a view per contact
-    costs reference counting in the plane loop).
-
-    ``(px, py, pz)`` is the sphere centre, ``n`` the unit normal from the wall contact
-    point to the centre, ``wv``/``ww`` the wall's velocity at the contact point and its
-    angular velocity. The contact point is the middle of the overlap, ``a = R_i - d/2``
-    from the centre, as for two spheres and as LIGGGHTS 3.8 takes it for walls; ``a`` is
-    the lever of the tangential force and of the EDEM-standard rolling torque (CDT takes R*).
-    ``c_n``, ``ratio_t``: damping factors of the material pair (:func:`pair_tables`).
-    Returns (fx, fy, fz, tx, ty, tz) on the sphere [N, N m].
-    """
-    a = ri - 0.5 * overlap
-    wx = a * wix
-    wy = a * wiy
-    wz = a * wiz
-    vrx = vix - wvx - (wy * nz - wz * ny)
-    vry = viy - wvy - (wz * nx - wx * nz)
-    vrz = viz - wvz - (wx * ny - wy * nx)
-    fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz = hertz_mindlin_law(
-        nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, ri, m_i, c_n, ratio_t, mu_s,
-        ht3[ha, hb, 0], ht3[ha, hb, 1], ht3[ha, hb, 2], dt,
-    )
-    ht3[ha, hb, 0] = hx
-    ht3[ha, hb, 1] = hy
-    ht3[ha, hb, 2] = hz
-    cx = ny * ftz - nz * fty
-    cy = nz * ftx - nx * ftz
-    cz = nx * fty - ny * ftx
-    tx = -a * cx
-    ty = -a * cy
-    tz = -a * cz
-    if mu_r > 0.0:
-        if model == ROLL_CDT:
-            rx, ry, rz = rolling_torque_cdt(
-                wix - wwx, wiy - wwy, wiz - wwz, nx, ny, nz, mu_r * fe * ri, i_i, 1.0, dt
-            )
-        else:
-            rx, ry, rz = _other_rolling_wall(
-                hr3, ha, hb, nx, ny, nz, overlap, ri, wix, wiy, wiz, wix - wwx, wiy - wwy, wiz - wwz,
-                m_i, i_i, fn, fe, kn, model, mu_r, eta_r, dt,
-            )
-        tx += rx
-        ty += ry
-        tz += rz
-    return fx, fy, fz, tx, ty, tz
-
-
 @njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
 def _plane_block(X, Y, nw, dt):
     """Hertz-Mindlin force and CDT torque of ``nw`` gathered sphere-plane contacts (vectorised).
@@ -1252,26 +1152,6 @@ def finish_forces(
             if kick:
                 _half_kick(b0, b1, vel, omg, invm, invI, s_force, s_torque, gravity, half_dt, err, t)
             b0 = b1
-
-
-@njit(cache=True)
-def _other_rolling_wall(
-    hr3, ha, hb, nx, ny, nz, overlap, ri, wx, wy, wz, wrx, wry, wrz, m_i, i_i, fn, fe, kn, model, mu_r,
-    eta_r, dt,
-):
-    """EDEM-standard or epsd rolling torque of a sphere on a wall [N m].
-
-    ``w`` is the sphere's own spin (EDEM standard), ``wr`` its spin relative to the wall
-    (epsd, whose spring torque ``hr3[ha, hb]`` is updated in place); ``fn``, ``fe`` [N] and
-    ``kn`` [N/m] come from the Hertz-Mindlin law of the contact.
-    """
-    if model == ROLL_EDEM_STANDARD:
-        return rolling_torque_constant(wx, wy, wz, mu_r * abs(fn) * (ri - 0.5 * overlap), i_i, dt)
-    wn = wrx * nx + wry * ny + wrz * nz
-    return rolling_torque_epsd(
-        hr3[ha, hb], nx, ny, nz, wrx - wn * nx, wry - wn * ny, wrz - wn * nz, kn, fe, ri, mu_r, eta_r,
-        1.4 * m_i * ri * ri, dt,
-    )
 
 
 @njit(parallel=True, cache=True)
@@ -1573,116 +1453,33 @@ def _first_error(err, T):
 
 
 @njit(cache=True)
-def run_chunk(
-    nsteps,
-    step0,
-    dt,
-    gravity,
-    lo,
-    hi,
-    periodic,
-    skin,
-    T,
-    rigid,
-    s_pos,
-    s_vel,
-    s_omg,
-    s_force,
-    s_torque,
-    s_ref,
-    s_rad,
-    s_mat,
-    s_uid,
-    s_body,
-    s_meff,
-    s_ieff,
-    s_invm,
-    s_invI,
-    b_pos,
-    b_vel,
-    b_L,
-    b_q,
-    b_omg,
-    b_force,
-    b_torque,
-    b_invm,
-    b_invI,
-    b_start,
-    s_off,
-    t_estar,
-    t_gstar,
-    t_beta,
-    t_mus,
-    t_mur,
-    t_etar,
-    t_model,
-    p_point,
-    p_normal,
-    p_mat,
-    p_ref,
-    p_ht,
-    p_hr,
-    use_hr,
-    p_flag,
-    a_off,
-    a_j,
-    a_uid,
-    a_ht,
-    a_hr,
-    a_row,
-    b_off,
-    b_j,
-    b_uid,
-    b_ht,
-    b_hr,
-    b_row,
-    row_of_uid,
-    bounds,
-    fbuf,
-    tbuf,
-    wall_part,
-    wall_last,
-    wall_acc,
-    flags,
-    sample_every,
-    samples,
-    sample_step,
-    err_out,
-    tris_body,
-    tri_mesh,
-    tris_world,
-    tris_cand,
-    mesh_pose,
-    mesh_vel,
-    mesh_ref,
-    mesh_moving,
-    mesh_mat,
-    any_moving,
-    cand_off,
-    cand_tri,
-    mc_mesh,
-    mc_normal,
-    mc_valid,
-    mc_ht,
-    mc_hr,
-    sc_point,
-    sc_normal,
-    sc_overlap,
-    sc_mesh,
-    sc_tri,
-    sc_map,
-    sc_ht,
-    sc_hr,
-    mesh_count,
-):
-    """Advance up to ``nsteps`` velocity-Verlet steps entirely in compiled code.
+def run_chunk(ctl, sph, bod, tab, planes, cur, spare, work, sensors, meshes, slots, scratch):
+    """Advance up to ``ctl.nsteps`` velocity-Verlet steps entirely in compiled code.
 
-    Returns ``(status, steps_done, n_samples, <current list arrays>, <spare list arrays>,
-    cand_off, cand_tri)`` (the last two: sphere-triangle candidate lists).
-    ``status`` is STATUS_DONE, STATUS_ERROR (``err_out`` = step, sphere index, kind) or
+    Arguments are the containers of :mod:`wheelloader.dem.state` (``RunControl``,
+    ``Spheres``, ``Bodies``, ``PairTables``, ``Planes``, the current and spare
+    ``NeighbourList``, ``Work``, ``Sensors``, ``Meshes``, ``MeshSlots``, ``MeshScratch``);
+    their arrays are updated in place. Returns a :class:`~wheelloader.dem.state.ChunkResult`:
+    ``status`` is STATUS_DONE, STATUS_ERROR (``ctl.err_out`` = step, sphere index, kind) or
     STATUS_HOUSEKEEPING (a spatial sort or a removal of particles that left the box is
-    due; the caller does it and calls again). Each call ends between two whole steps.
+    due; the caller does it and calls again), with the steps done, the sensor samples
+    written, the two neighbour lists (a build swaps and may regrow them) and the mesh
+    candidate lists. Each call ends between two whole steps.
     """
+    nsteps, step0, dt, gravity, lo, hi, periodic, skin, T, rigid, use_hr, flags, err_out = ctl
+    (s_pos, s_vel, s_omg, s_force, s_torque, s_ref, s_rad, s_mat, s_uid, s_body, s_meff, s_ieff, s_invm,
+     s_invI, s_off) = sph
+    b_pos, b_vel, b_L, b_q, b_omg, b_force, b_torque, b_invm, b_invI, b_start = bod
+    t_estar, t_gstar, t_beta, t_mus, t_mur, t_etar, t_model = tab
+    p_point, p_normal, p_mat, p_ref, p_ht, p_hr, p_flag = planes
+    a_off, a_j, a_uid, a_ht, a_hr, a_row = cur
+    b_off, b_j, b_uid, b_ht, b_hr, b_row = spare
+    row_of_uid, bounds, fbuf, tbuf = work
+    wall_part, wall_last, wall_acc, sample_every, samples, sample_step = sensors
+    (tris_body, tri_mesh, tris_world, tris_cand, mesh_pose, mesh_vel, mesh_ref, mesh_moving, mesh_mat,
+     any_moving, cand_off, cand_tri) = meshes
+    mc_mesh, mc_normal, mc_valid, mc_ht, mc_hr = slots
+    sc_point, sc_normal, sc_overlap, sc_mesh, sc_tri, sc_map, sc_ht, sc_hr, mesh_count = scratch
     length = hi - lo
     inv_length = 1.0 / length
     err = np.empty((T, 2), dtype=np.int64)
@@ -1698,24 +1495,9 @@ def run_chunk(
         plane_near_flags(s_pos, s_rad, p_point, p_normal, skin, p_near, T)
     for s in range(nsteps):
         if flags[F_SORT_PENDING] != 0 or flags[F_REMOVE_PENDING] != 0:
-            return (
-                STATUS_HOUSEKEEPING,
-                s,
-                ns,
-                a_off,
-                a_j,
-                a_uid,
-                a_ht,
-                a_hr,
-                a_row,
-                b_off,
-                b_j,
-                b_uid,
-                b_ht,
-                b_hr,
-                b_row,
-                cand_off,
-                cand_tri,
+            return ChunkResult(
+                STATUS_HOUSEKEEPING, s, ns, NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row),
+                NeighbourList(b_off, b_j, b_uid, b_ht, b_hr, b_row), cand_off, cand_tri,
             )
         # first half kick and drift
         if rigid:
@@ -1734,24 +1516,9 @@ def run_chunk(
             err_out[0] = step0 + s
             err_out[1] = i_bad
             err_out[2] = kind
-            return (
-                STATUS_ERROR,
-                s,
-                ns,
-                a_off,
-                a_j,
-                a_uid,
-                a_ht,
-                a_hr,
-                a_row,
-                b_off,
-                b_j,
-                b_uid,
-                b_ht,
-                b_hr,
-                b_row,
-                cand_off,
-                cand_tri,
+            return ChunkResult(
+                STATUS_ERROR, s, ns, NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row),
+                NeighbourList(b_off, b_j, b_uid, b_ht, b_hr, b_row), cand_off, cand_tri,
             )
         # neighbour list
         need = flags[F_FORCE_REBUILD] != 0
@@ -1999,24 +1766,9 @@ def run_chunk(
             err_out[0] = step0 + s
             err_out[1] = i_bad
             err_out[2] = kind
-            return (
-                STATUS_ERROR,
-                s + 1,
-                ns,
-                a_off,
-                a_j,
-                a_uid,
-                a_ht,
-                a_hr,
-                a_row,
-                b_off,
-                b_j,
-                b_uid,
-                b_ht,
-                b_hr,
-                b_row,
-                cand_off,
-                cand_tri,
+            return ChunkResult(
+                STATUS_ERROR, s + 1, ns, NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row),
+                NeighbourList(b_off, b_j, b_uid, b_ht, b_hr, b_row), cand_off, cand_tri,
             )
         # wall force sensors: average over the sampling interval
         for w in range(W):
@@ -2032,26 +1784,8 @@ def run_chunk(
             sample_step[ns] = step0 + s + 1
             ns += 1
             flags[F_ACC_COUNT] = 0
-    return (
-        STATUS_DONE,
-        nsteps,
-        ns,
-        a_off,
-        a_j,
-        a_uid,
-        a_ht,
-        a_hr,
-        a_row,
-        b_off,
-        b_j,
-        b_uid,
-        b_ht,
-        b_hr,
-        b_row,
-        cand_off,
-        cand_tri,
+    return ChunkResult(
+        STATUS_DONE, nsteps, ns, NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row),
+        NeighbourList(b_off, b_j, b_uid, b_ht, b_hr, b_row), cand_off, cand_tri,
     )
 
-
-from ._mesh_kernels import max_corner_move2, mesh_forces, pose_triangles  # noqa: E402
-from .mesh import mesh_candidates  # noqa: E402

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from numba import njit, prange
 
-from ._kernels import quat_to_matrix, wall_contact
+from ._contact_kernels import quat_to_matrix, wall_contact
 from .mesh import match_history_slots, sphere_mesh_contacts
 
 

@@ -405,24 +405,23 @@ class PrescribedMotion:
         one vectorised check and normalisation (same values and errors as one call at a time)."""
         assert self._func is not None
         k = times.size
-        pos = np.empty((k, 3))
-        quat = np.empty((k, 4))
-        for i, ti in enumerate(times.tolist()):
-            out = self._func(ti)
-            try:
-                p, q = out
-                p = np.asarray(p, dtype=np.float64)
-                q = np.asarray(q, dtype=np.float64)
-            except (TypeError, ValueError):
-                p = q = None
-            if p is None or q is None or p.shape != (3,) or q.shape != (4,):
-                self._call_func(ti)  # raises the error of this time
-                raise InputError(
-                    field=f"motion func({ti!r})", value=type(out).__name__,
-                    allowed="must return (position (3,), quaternion (4,)), the same on every call",
-                )
-            pos[i] = p
-            quat[i] = q
+        func = self._func
+        outs = [func(t) for t in times.tolist()]
+        try:
+            ps, qs = zip(*outs, strict=True) if k else ((), ())
+            # (k, 3) and (k, 4) only if every value has shape (3,) and (4,)
+            pos = np.array(ps, dtype=np.float64) if k else np.empty((0, 3))
+            quat = np.array(qs, dtype=np.float64) if k else np.empty((0, 4))
+            ok = pos.shape == (k, 3) and quat.shape == (k, 4)
+        except (TypeError, ValueError):
+            ok = False
+        if not ok:
+            for t in times.tolist():
+                self._call_func(t)  # raises the error of the first bad time
+            raise InputError(
+                field="motion func(t)", value=type(outs[0]).__name__,
+                allowed="must return (position (3,), quaternion (4,)), the same on every call",
+            )
         bad = ~np.isfinite(pos).all(axis=1) | ~np.isfinite(quat).all(axis=1)
         norm = np.linalg.norm(quat, axis=-1, keepdims=True)
         bad |= norm[:, 0] < 1e-12

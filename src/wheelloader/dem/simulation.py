@@ -34,6 +34,19 @@ from .contact import (
     interaction_table,
     rayleigh_time,
 )
+from .state import (
+    Bodies,
+    Meshes,
+    MeshScratch,
+    MeshSlots,
+    NeighbourList,
+    PairTables,
+    Planes,
+    RunControl,
+    Sensors,
+    Spheres,
+    Work,
+)
 
 __all__ = ["Box", "Plane", "ForceHistory", "Simulation"]
 
@@ -1027,7 +1040,7 @@ class Simulation:
         self._resize_walls()
         return wall
 
-    def _mesh_kernel_args(self, nsteps: int, dt: float, T: int) -> tuple[Any, ...]:
+    def _mesh_kernel_args(self, nsteps: int, dt: float, T: int) -> tuple[Meshes, MeshSlots, MeshScratch]:
         """Mesh geometry, per-step poses/velocities of this chunk, contact slots and scratch arrays."""
         from .mesh import MAX_MESH_CONTACTS as KS
 
@@ -1064,34 +1077,20 @@ class Simulation:
             self._cand_off = np.zeros(n + 1, dtype=np.int64)
             self._flags[K.F_MESH_REBUILD] = 1
         TT = T if M else 0
-        return (
-            g["tris_body"],
-            g["tri_mesh"],
-            g["tris_world"],
-            g["tris_cand"],
-            pose,
-            vel,
-            ref,
-            moving,
-            np.array([self._material_index(m.material) for m in self.meshes], dtype=np.int64),
-            bool(moving.any()),
-            self._cand_off,
-            self._cand_tri,
-            mc["mesh"],
-            mc["normal"],
-            mc["valid"],
-            mc["ht"],
-            mc["hr"],
-            np.zeros((TT, KS, 3)),
-            np.zeros((TT, KS, 3)),
-            np.zeros((TT, KS)),
-            np.zeros((TT, KS), dtype=np.int64),
-            np.zeros((TT, KS), dtype=np.int64),
-            np.zeros((TT, KS), dtype=np.int64),
-            np.zeros((TT, KS, 3)),
-            np.zeros((TT, KS, 3)),
-            np.zeros(max(TT, 1), dtype=np.int64),
+        meshes = Meshes(
+            tris_body=g["tris_body"], tri_mesh=g["tri_mesh"], tris_world=g["tris_world"],
+            tris_cand=g["tris_cand"], pose=pose, vel=vel, ref=ref, moving=moving,
+            mat=np.array([self._material_index(m.material) for m in self.meshes], dtype=np.int64),
+            any_moving=bool(moving.any()), cand_off=self._cand_off, cand_tri=self._cand_tri,
         )
+        slots = MeshSlots(mesh=mc["mesh"], normal=mc["normal"], valid=mc["valid"], ht=mc["ht"], hr=mc["hr"])
+        scratch = MeshScratch(
+            point=np.zeros((TT, KS, 3)), normal=np.zeros((TT, KS, 3)), overlap=np.zeros((TT, KS)),
+            mesh=np.zeros((TT, KS), dtype=np.int64), tri=np.zeros((TT, KS), dtype=np.int64),
+            map=np.zeros((TT, KS), dtype=np.int64), ht=np.zeros((TT, KS, 3)), hr=np.zeros((TT, KS, 3)),
+            count=np.zeros(max(TT, 1), dtype=np.int64),
+        )
+        return meshes, slots, scratch
 
     def _pose_key(self, dt: float) -> tuple[Any, ...]:
         return (dt, self._t_ref, self._step_ref, tuple((m, m.motion, m.reference_point.tobytes())
@@ -1295,101 +1294,52 @@ class Simulation:
         p_hr = self._p_hr if self._use_hr else self._p_ht
         wall_part = np.zeros((T, W, 6))
         b_start = self._body_start()
-        mk = self._mesh_kernel_args(nsteps, dt, T)
+        meshes, slots, scratch = self._mesh_kernel_args(nsteps, dt, T)
+        ctl = RunControl(
+            nsteps=nsteps, step0=self.step_count, dt=dt, gravity=self.gravity, lo=self.domain.lo,
+            hi=self.domain.hi, periodic=np.array(self.domain.periodic), skin=self._skin(), threads=T,
+            rigid=self._rigid, use_hr=self._use_hr, flags=self._flags, err_out=err_out,
+        )
+        spheres = Spheres(
+            pos=s["pos"], vel=s["vel"], omg=s["omg"], force=s["force"], torque=s["torque"], ref=s["ref"],
+            rad=s["rad"], mat=s["mat"], uid=s["uid"], body=s["body"], meff=s["meff"], ieff=s["ieff"],
+            invm=s["invm"], invI=s["invI"], off=s["off"],
+        )
+        bodies = Bodies(
+            pos=b["pos"], vel=b["vel"], L=b["L"], q=b["q"], omg=b["omg"], force=b["force"],
+            torque=b["torque"], invm=b["invm"], invI=b["invI"], start=b_start,
+        )
+        tables = PairTables(
+            e_star=tab["e_star"], g_star=tab["g_star"], beta=tab["beta"], mu_s=tab["mu_s"],
+            mu_r=tab["mu_r"], eta_r=tab["eta_r"], model=tab["model"],
+        )
+        planes = Planes(
+            point=p_point, normal=p_normal, mat=p_mat, ref=p_ref, ht=self._p_ht, hr=p_hr, flag=self._p_flag
+        )
+        work = Work(row_of_uid=self._row_of_uid, bounds=self._bounds, fbuf=self._fbuf, tbuf=self._tbuf)
+        sensors = Sensors(
+            wall_part=wall_part, wall_last=self._wall_last, wall_acc=self._wall_acc, every=self.sensor_every,
+            samples=samples, sample_step=sample_step,
+        )
         prev_threads = numba.get_num_threads()
         # T is the number of work chunks (it fixes the summation order, hence the results);
         # the OS threads running them are capped at what numba has (e.g. under taskset)
         numba.set_num_threads(min(T, numba.config.NUMBA_NUM_THREADS))
         try:
             out = K.run_chunk(
-                nsteps,
-                self.step_count,
-                dt,
-                self.gravity,
-                self.domain.lo,
-                self.domain.hi,
-                np.array(self.domain.periodic),
-                self._skin(),
-                T,
-                self._rigid,
-                s["pos"],
-                s["vel"],
-                s["omg"],
-                s["force"],
-                s["torque"],
-                s["ref"],
-                s["rad"],
-                s["mat"],
-                s["uid"],
-                s["body"],
-                s["meff"],
-                s["ieff"],
-                s["invm"],
-                s["invI"],
-                b["pos"],
-                b["vel"],
-                b["L"],
-                b["q"],
-                b["omg"],
-                b["force"],
-                b["torque"],
-                b["invm"],
-                b["invI"],
-                b_start,
-                s["off"],
-                tab["e_star"],
-                tab["g_star"],
-                tab["beta"],
-                tab["mu_s"],
-                tab["mu_r"],
-                tab["eta_r"],
-                tab["model"],
-                p_point,
-                p_normal,
-                p_mat,
-                p_ref,
-                self._p_ht,
-                p_hr,
-                self._use_hr,
-                self._p_flag,
-                a["off"],
-                a["j"],
-                a["uid"],
-                a["ht"],
-                a["hr"] if self._use_hr else a["ht"],
-                a["row"],
-                sp["off"],
-                sp["j"],
-                sp["uid"],
-                sp["ht"],
-                sp["hr"] if self._use_hr else sp["ht"],
-                sp["row"],
-                self._row_of_uid,
-                self._bounds,
-                self._fbuf,
-                self._tbuf,
-                wall_part,
-                self._wall_last,
-                self._wall_acc,
-                self._flags,
-                self.sensor_every,
-                samples,
-                sample_step,
-                err_out,
-                *mk,
+                ctl, spheres, bodies, tables, planes, self._neighbour_list(a), self._neighbour_list(sp), work,
+                sensors, meshes, slots, scratch,
             )
         finally:
             numba.set_num_threads(prev_threads)
-        status, done, ns = int(out[0]), int(out[1]), int(out[2])
-        keys = ("off", "j", "uid", "ht", "hr", "row")
-        new_a = dict(zip(keys, out[3:9], strict=True))
-        new_b = dict(zip(keys, out[9:15], strict=True))
+        status, done, ns = out.status, out.steps_done, out.n_samples
+        new_a, new_b = out.current._asdict(), out.spare._asdict()
         if not self._use_hr:
             new_a["hr"] = np.zeros((0, 3))
             new_b["hr"] = np.zeros((0, 3))
         self._list, self._spare = new_a, new_b
-        self._cand_off, self._cand_tri = out[15], out[16]
-        self._mesh_contacts = int(mk[-1].sum()) if self.meshes else 0
+        self._cand_off, self._cand_tri = out.cand_off, out.cand_tri
+        self._mesh_contacts = int(scratch.count.sum()) if self.meshes else 0
         self.step_count += done
         # wall sensors
         for w, wall in enumerate(self.walls):
@@ -1403,6 +1353,13 @@ class Simulation:
         if status == K.STATUS_HOUSEKEEPING:
             self._housekeeping()
         return done, status
+
+    def _neighbour_list(self, d: dict[str, np.ndarray]) -> NeighbourList:
+        """The kernel container of a list dict (``hr`` is ``ht`` when no pair uses epsd)."""
+        return NeighbourList(
+            off=d["off"], j=d["j"], uid=d["uid"], ht=d["ht"], hr=d["hr"] if self._use_hr else d["ht"],
+            row=d["row"],
+        )
 
     def _raise_error(self, err_out: np.ndarray) -> None:
         step, idx, kind = (int(v) for v in err_out)

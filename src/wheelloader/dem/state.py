@@ -31,6 +31,9 @@ __all__ = [
     "Work",
     "RunControl",
     "ChunkResult",
+    "Domain",
+    "PairFactors",
+    "PairScratch",
 ]
 
 
@@ -255,3 +258,40 @@ class ChunkResult(NamedTuple):
     spare: NeighbourList
     cand_off: np.ndarray
     cand_tri: np.ndarray
+
+
+class Domain(NamedTuple):
+    """The simulation box: ``lo, hi`` (3,) corners [m], ``periodic`` (3,) axes, ``length``
+    (3,) = hi - lo [m] and its inverse ``inv_length`` [1/m] (minimum-image distances)."""
+
+    lo: np.ndarray
+    hi: np.ndarray
+    periodic: np.ndarray
+    length: np.ndarray
+    inv_length: np.ndarray
+
+
+class PairFactors(NamedTuple):
+    """Per-material-pair factors derived once per call (``_kernels.pair_tables``): ``c_n``
+    normal damping prefactor and ``ratio_t`` tangential-to-normal damping ratio (Tsuji,
+    Tanaka and Ishida, Powder Technol. 71, 1992, as in EDEM's Hertz-Mindlin model);
+    ``mu_cdt`` rolling friction of the pairs with the constant directional torque model
+    (0 otherwise); ``other`` pairs with another rolling model; ``any_other`` any such pair."""
+
+    c_n: np.ndarray
+    ratio_t: np.ndarray
+    mu_cdt: np.ndarray
+    other: np.ndarray
+    any_other: bool
+
+
+class PairScratch(NamedTuple):
+    """Per-thread scratch of the blocked pair and plane loops (``_kernels.pair_scratch``):
+    gathered inputs ``xs`` (T, PAIR_IN * PAIR_BLOCK), results ``ys`` (T, PAIR_OUT *
+    PAIR_BLOCK), contact indices ``idx`` (T, 4 * PAIR_BLOCK) and ``touched`` (T, 2), the
+    sphere range each thread's force buffer was written in."""
+
+    xs: np.ndarray
+    ys: np.ndarray
+    idx: np.ndarray
+    touched: np.ndarray
