@@ -21,11 +21,26 @@ import pytest
 
 from wheelloader.dem import _kernels as K
 from wheelloader.dem import contact as C
+from wheelloader.dem.state import (
+    Domain,
+    NeighbourList,
+    PairFactors,
+    PairTables,
+    Planes,
+    RunControl,
+    Spheres,
+    Work,
+)
 
 SKIN = 0.001
 
 
 SPACING = 0.009
+
+
+def _pair_tables(tab: dict) -> PairTables:
+    return PairTables(e_star=tab["e_star"], g_star=tab["g_star"], beta=tab["beta"], mu_s=tab["mu_s"],
+                      mu_r=tab["mu_r"], eta_r=tab["eta_r"], model=tab["model"])
 
 
 def _spheres(n_side: int = 8, seed: int = 3):
@@ -45,11 +60,15 @@ def _build(pos, rad, lo, hi, periodic, T, old=None):
              np.zeros((0, 3)), np.zeros(0, np.int64))
     spare = empty
     old = old if old is not None else empty
-    out = K.build_neighbour_list(
-        pos, rad, uid, body, np.asarray(lo, float), np.asarray(hi, float), np.array(periodic), SKIN, T,
-        *spare[:4], spare[4], spare[5], *old[:4], old[4], old[5], np.full(n, -1, np.int64), False,
-        np.zeros(T + 1, np.int64),
-    )
+    z3, z1 = np.zeros((n, 3)), np.zeros(n)
+    sph = Spheres(pos=pos, vel=z3, omg=z3, force=z3, torque=z3, ref=z3, rad=rad, mat=uid, uid=uid,
+                  body=body, meff=z1, ieff=z1, invm=z1, invI=z1, off=z3)
+    ctl = RunControl(nsteps=0, step0=0, dt=0.0, gravity=np.zeros(3), lo=np.asarray(lo, float),
+                     hi=np.asarray(hi, float), periodic=np.array(periodic), skin=SKIN, threads=T, rigid=False,
+                     use_hr=False, flags=np.zeros(K.N_FLAGS, np.int64), err_out=np.zeros(3, np.int64))
+    work = Work(row_of_uid=np.full(n, -1, np.int64), bounds=np.zeros(T + 1, np.int64),
+                fbuf=np.zeros((T, n, 3)), tbuf=np.zeros((T, n, 3)))
+    out = K.build_neighbour_list(sph, ctl, NeighbourList(*spare), NeighbourList(*old), work)
     return out, uid
 
 
@@ -195,11 +214,18 @@ def test_pair_loop_equals_the_laws_pair_by_pair(threads):
     tbuf = np.zeros((threads, n, 3))
     bounds = np.array([(n * t) // threads for t in range(threads + 1)])
     ht_k, hr_k = ht.copy(), hr.copy()
+    z3 = np.zeros((n, 3))
+    sph = Spheres(pos=pos, vel=vel, omg=omg, force=z3, torque=z3, ref=z3, rad=rad, mat=mat, uid=np.arange(n),
+                  body=np.arange(n), meff=meff, ieff=ieff, invm=1 / meff, invI=1 / ieff, off=z3)
+    nl = NeighbourList(off=off, j=nb_j, uid=np.zeros(nb_j.size, np.int64), ht=ht_k, hr=hr_k,
+                       row=np.zeros(nb_j.size, np.int64))
+    dom = Domain(lo=np.zeros(3), hi=np.ones(3), periodic=np.zeros(3, bool), length=np.ones(3),
+                 inv_length=np.ones(3))
     K.pair_forces(
-        pos, vel, omg, rad, mat, meff, ieff, off, nb_j, ht_k, hr_k, np.zeros(3, bool), np.ones(3), np.ones(3),
-        tab["e_star"], tab["g_star"], tab["mu_s"], tab["mu_r"], tab["eta_r"], tab["model"],
-        *K.pair_tables(tab["e_star"], tab["g_star"], tab["beta"], tab["mu_r"], tab["model"]),
-        dt, fbuf, tbuf, bounds, threads, *K.pair_scratch(threads),
+        sph, nl, dom, _pair_tables(tab),
+        K.pair_tables(tab["e_star"], tab["g_star"], tab["beta"], tab["mu_r"], tab["model"]),
+        dt, Work(row_of_uid=np.zeros(0, np.int64), bounds=bounds, fbuf=fbuf, tbuf=tbuf), threads,
+        K.pair_scratch(threads),
     )
     f_scale = np.abs(f_ref).max()
     t_scale = np.abs(t_ref).max()
@@ -317,12 +343,17 @@ def test_plane_stage_equals_the_laws_contact_by_contact(threads):
     c_n, ratio_t, mu_cdt, other, any_other = K.pair_tables(
         tab["e_star"], tab["g_star"], tab["beta"], tab["mu_r"], tab["model"]
     )
+    z3 = np.zeros((n, 3))
+    sph = Spheres(pos=pos, vel=vel, omg=omg, force=s_force, torque=s_torque, ref=z3, rad=rad, mat=mat,
+                  uid=np.arange(n), body=np.arange(n), meff=meff, ieff=ieff, invm=1 / meff, invI=1 / ieff,
+                  off=z3)
+    work = Work(row_of_uid=np.zeros(0, np.int64), bounds=np.zeros(threads + 1, np.int64),
+                fbuf=np.zeros((threads, n, 3)), tbuf=np.zeros((threads, n, 3)))
+    planes_k = Planes(point=p_point, normal=p_normal, mat=p_mat, ref=p_ref, ht=ht_k, hr=hr_k, flag=flag_k)
     K.finish_forces(
-        pos, vel, omg, rad, mat, meff, ieff, np.zeros((threads, n, 3)), np.zeros((threads, n, 3)),
-        s_force, s_torque, p_point, p_normal, p_mat, p_ref, ht_k, hr_k, True, flag_k, p_near,
-        tab["e_star"], tab["g_star"], c_n, ratio_t, tab["mu_s"], tab["mu_r"], tab["eta_r"], tab["model"],
-        mu_cdt, other, any_other, dt, wall_part, threads, False, 1 / meff, 1 / ieff, np.zeros(3),
-        np.full((threads, 2), -1, np.int64), *K.pair_scratch(threads),
+        sph, work, planes_k, p_near, True, _pair_tables(tab),
+        PairFactors(c_n, ratio_t, mu_cdt, other, any_other), dt, wall_part, threads, False, np.zeros(3),
+        np.full((threads, 2), -1, np.int64), K.pair_scratch(threads),
     )
     np.testing.assert_allclose(s_force, f_ref, rtol=0, atol=1e-12 * np.abs(f_ref).max())
     np.testing.assert_allclose(s_torque, t_ref, rtol=0, atol=1e-12 * np.abs(t_ref).max())

@@ -41,7 +41,7 @@ from .contact import (
     rolling_torque_epsd,
 )
 from .mesh import mesh_candidates
-from .state import ChunkResult, NeighbourList
+from .state import ChunkResult, Domain, NeighbourList, PairFactors, PairScratch
 
 invalidate_stale_kernel_cache()
 
@@ -366,38 +366,21 @@ def _merge_history(uid, off, nb_uid, ht, hr, row_of_uid, old_off, old_uid, old_h
 
 
 @njit(cache=True)
-def build_neighbour_list(
-    pos,
-    rad,
-    uid,
-    body,
-    lo,
-    hi,
-    periodic,
-    skin,
-    T,
-    off,
-    nb_j,
-    nb_uid,
-    nb_ht,
-    nb_hr,
-    row_uid,
-    old_off,
-    old_j,
-    old_uid,
-    old_ht,
-    old_hr,
-    old_row_uid,
-    row_of_uid,
-    use_hr,
-    bounds,
-):
+def build_neighbour_list(sph, ctl, new, old, work):
     """Rebuild the half Verlet list into the spare buffers, merging history from the current list.
 
-    The "current" list is ``old_*``; the new list is written into ``off, nb_*, row_uid``
-    (grown if too small). Returns the new list arrays (possibly reallocated).
-    ``bounds`` (T+1,) receives row chunk limits with balanced pair counts.
+    ``sph``: :class:`~wheelloader.dem.state.Spheres`; ``ctl``: the
+    :class:`~wheelloader.dem.state.RunControl` (domain, skin, threads, epsd history);
+    ``old``: the current :class:`~wheelloader.dem.state.NeighbourList`; the new list is
+    written into the spare one ``new`` (arrays grown if too small). Returns the new
+    :class:`~wheelloader.dem.state.NeighbourList` (possibly reallocated arrays).
+    ``work.bounds`` (T+1,) receives row chunk limits with balanced pair counts.
     """
+    pos, rad, uid, body = sph.pos, sph.rad, sph.uid, sph.body
+    lo, hi, periodic, skin, T, use_hr = ctl.lo, ctl.hi, ctl.periodic, ctl.skin, ctl.threads, ctl.use_hr
+    off, nb_j, nb_uid, nb_ht, nb_hr, row_uid = new
+    old_off, old_j, old_uid, old_ht, old_hr, old_row_uid = old
+    row_of_uid, bounds = work.row_of_uid, work.bounds
     n = pos.shape[0]
     length = hi - lo
     inv_length = 1.0 / length
@@ -513,7 +496,7 @@ def build_neighbour_list(
             r += 1
         bounds[t] = r
     bounds[T] = n
-    return off, nb_j, nb_uid, nb_ht, nb_hr, row_uid
+    return NeighbourList(off, nb_j, nb_uid, nb_ht, nb_hr, row_uid)
 
 
 # ----------------------------------------------------------------------------- forces
@@ -545,7 +528,7 @@ def pair_scratch(T):
     touched = np.empty((T, 2), dtype=np.int64)
     touched[:, 0] = 0
     touched[:, 1] = np.iinfo(np.int64).max
-    return (
+    return PairScratch(
         np.zeros((T, PAIR_IN * PAIR_BLOCK)),
         np.zeros((T, PAIR_OUT * PAIR_BLOCK)),
         np.zeros((T, 4 * PAIR_BLOCK), dtype=np.uint64),
@@ -555,11 +538,12 @@ def pair_scratch(T):
 
 @njit(cache=True)
 def pair_tables(t_estar, t_gstar, t_beta, t_mur, t_model):
-    """Per-material-pair factors of :func:`pair_forces`: c_n, ratio_t, CDT mu_r, other rolling."""
+    """Per-material-pair factors of :func:`pair_forces` (a :class:`~wheelloader.dem.state.PairFactors`):
+    damping c_n, tangential ratio, CDT mu_r, the pairs with another rolling model."""
     c_n, ratio_t = damping_prefactors(t_beta, t_estar, t_gstar)
     mu_cdt = np.where(t_model == ROLL_CDT, t_mur, 0.0)
     other = (t_model != ROLL_CDT) & (t_mur > 0.0)
-    return np.ascontiguousarray(c_n), np.ascontiguousarray(ratio_t), mu_cdt, other, other.any()
+    return PairFactors(np.ascontiguousarray(c_n), np.ascontiguousarray(ratio_t), mu_cdt, other, other.any())
 
 
 @njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
@@ -775,51 +759,26 @@ def _other_rolling(X, Y, c, i, j, k, hr, model, mu_r, eta_r, dt):
 
 
 @njit(parallel=True, cache=True)
-def pair_forces(
-    pos,
-    vel,
-    omg,
-    rad,
-    mat,
-    meff,
-    ieff,
-    off,
-    nb_j,
-    ht,
-    hr,
-    periodic,
-    length,
-    inv_length,
-    t_estar,
-    t_gstar,
-    t_mus,
-    t_mur,
-    t_etar,
-    t_model,
-    t_cn,
-    t_gt,
-    t_mucdt,
-    t_other,
-    any_other,
-    dt,
-    fbuf,
-    tbuf,
-    bounds,
-    T,
-    xs,
-    ys,
-    idx,
-    touched,
-):
+def pair_forces(sph, nl, dom, tab, fac, dt, work, T, scr):
     """Sphere-sphere Hertz-Mindlin contacts over the half list into per-thread buffers.
 
+    Containers of :mod:`wheelloader.dem.state`: ``sph`` Spheres, ``nl`` the NeighbourList in
+    use, ``dom`` Domain, ``tab`` PairTables, ``fac`` the PairFactors of :func:`pair_tables`,
+    ``work`` Work, ``scr`` the PairScratch of :func:`pair_scratch`; ``dt`` [s], ``T`` chunks.
     Buffers ``fbuf``/``tbuf`` (T, n, 3) must be zero on entry (``finish_forces`` zeroes them).
-    A pair that is no longer overlapping has its history reset. ``t_cn``... ``any_other``
-    come from :func:`pair_tables`, ``xs, ys, idx`` from :func:`pair_scratch`. Thread t
+    A pair that is no longer overlapping has its history reset. Thread t
     walks rows ``bounds[t]`` .. ``bounds[t+1]`` in blocks (see PAIR_BLOCK) and records in
     ``touched[t]`` the lowest and highest sphere index its buffer received (spatially sorted
     spheres keep that range near the thread's rows), so ``finish_forces`` reads only there.
     """
+    pos, vel, omg, rad, mat, meff, ieff = sph.pos, sph.vel, sph.omg, sph.rad, sph.mat, sph.meff, sph.ieff
+    off, nb_j, ht, hr = nl.off, nl.j, nl.ht, nl.hr
+    periodic, length, inv_length = dom.periodic, dom.length, dom.inv_length
+    t_estar, t_gstar, t_mus = tab.e_star, tab.g_star, tab.mu_s
+    t_mur, t_etar, t_model = tab.mu_r, tab.eta_r, tab.model
+    t_cn, t_gt, t_mucdt, t_other, any_other = fac
+    fbuf, tbuf, bounds = work.fbuf, work.tbuf, work.bounds
+    xs, ys, idx, touched = scr
     for t in prange(T):
         fb = fbuf[t]
         tb = tbuf[t]
@@ -937,52 +896,13 @@ def _plane_block(X, Y, nw, dt):
 
 
 @njit(parallel=True, cache=True)
-def finish_forces(
-    pos,
-    vel,
-    omg,
-    rad,
-    mat,
-    meff,
-    ieff,
-    fbuf,
-    tbuf,
-    s_force,
-    s_torque,
-    p_point,
-    p_normal,
-    p_mat,
-    p_ref,
-    p_ht,
-    p_hr,
-    use_p_hr,
-    p_flag,
-    p_near,
-    t_estar,
-    t_gstar,
-    t_cn,
-    t_gt,
-    t_mus,
-    t_mur,
-    t_etar,
-    t_model,
-    t_mucdt,
-    t_other,
-    any_other,
-    dt,
-    wall_part,
-    T,
-    kick,
-    invm,
-    invI,
-    gravity,
-    err,
-    xs,
-    ys,
-    idx,
-    touched,
-):
+def finish_forces(sph, work, planes, p_near, use_p_hr, tab, fac, dt, wall_part, T, kick, gravity, err, scr):
     """Reduce the thread buffers (zeroing them) and add the plane contacts.
+
+    Containers of :mod:`wheelloader.dem.state`: ``sph`` Spheres (forces written), ``work``
+    Work (force buffers), ``planes`` Planes, ``tab`` PairTables, ``fac`` PairFactors,
+    ``scr`` PairScratch; ``p_near`` (n,) plane bits, ``use_p_hr`` epsd history kept, ``dt`` [s],
+    ``gravity`` (3,) [m/s^2].
 
     Only the planes flagged in ``p_near[i]`` (within reach at the last neighbour build, see
     :func:`plane_near_flags`) or in ``p_flag[i]`` (touching at the last step) are tested.
@@ -995,6 +915,14 @@ def finish_forces(
     (plain spheres, no meshes) the second half kick is fused in, saving a pass; a
     non-finite velocity is flagged in ``err`` (T, 2).
     """
+    pos, vel, omg, rad, mat, meff, ieff = sph.pos, sph.vel, sph.omg, sph.rad, sph.mat, sph.meff, sph.ieff
+    s_force, s_torque, invm, invI = sph.force, sph.torque, sph.invm, sph.invI
+    fbuf, tbuf = work.fbuf, work.tbuf
+    p_point, p_normal, p_mat, p_ref, p_ht, p_hr, p_flag = planes
+    t_estar, t_gstar, t_mus = tab.e_star, tab.g_star, tab.mu_s
+    t_mur, t_etar, t_model = tab.mu_r, tab.eta_r, tab.model
+    t_cn, t_gt, t_mucdt, t_other, any_other = fac
+    xs, ys, idx, touched = scr
     half_dt = 0.5 * dt
     n = pos.shape[0]
     P = p_point.shape[0]
@@ -1467,19 +1395,18 @@ def run_chunk(ctl, sph, bod, tab, planes, cur, spare, work, sensors, meshes, slo
     candidate lists. Each call ends between two whole steps.
     """
     nsteps, step0, dt, gravity, lo, hi, periodic, skin, T, rigid, use_hr, flags, err_out = ctl
-    (s_pos, s_vel, s_omg, s_force, s_torque, s_ref, s_rad, s_mat, s_uid, s_body, s_meff, s_ieff, s_invm,
-     s_invI, s_off) = sph
+    s_pos, s_vel, s_omg, s_ref, s_rad = sph.pos, sph.vel, sph.omg, sph.ref, sph.rad
+    s_force, s_torque = sph.force, sph.torque
+    s_invm, s_invI, s_off = sph.invm, sph.invI, sph.off
     b_pos, b_vel, b_L, b_q, b_omg, b_force, b_torque, b_invm, b_invI, b_start = bod
-    t_estar, t_gstar, t_beta, t_mus, t_mur, t_etar, t_model = tab
-    p_point, p_normal, p_mat, p_ref, p_ht, p_hr, p_flag = planes
+    p_point, p_normal = planes.point, planes.normal
     a_off, a_j, a_uid, a_ht, a_hr, a_row = cur
     b_off, b_j, b_uid, b_ht, b_hr, b_row = spare
-    row_of_uid, bounds, fbuf, tbuf = work
     wall_part, wall_last, wall_acc, sample_every, samples, sample_step = sensors
-    (tris_body, tri_mesh, tris_world, tris_cand, mesh_pose, mesh_vel, mesh_ref, mesh_moving, mesh_mat,
-     any_moving, cand_off, cand_tri) = meshes
-    mc_mesh, mc_normal, mc_valid, mc_ht, mc_hr = slots
-    sc_point, sc_normal, sc_overlap, sc_mesh, sc_tri, sc_map, sc_ht, sc_hr, mesh_count = scratch
+    tris_body, tri_mesh = meshes.tris_body, meshes.tri_mesh
+    tris_world, tris_cand = meshes.tris_world, meshes.tris_cand
+    mesh_pose, mesh_moving, mesh_mat, any_moving = meshes.pose, meshes.moving, meshes.mat, meshes.any_moving
+    cand_off, cand_tri = meshes.cand_off, meshes.cand_tri
     length = hi - lo
     inv_length = 1.0 / length
     err = np.empty((T, 2), dtype=np.int64)
@@ -1489,8 +1416,9 @@ def run_chunk(ctl, sph, bod, tab, planes, cur, spare, work, sensors, meshes, slo
     half_skin2 = 0.25 * skin * skin
     md_scratch = np.empty(T)
     p_near = np.zeros(s_pos.shape[0], dtype=np.int64)
-    t_cn, t_gt, t_mucdt, t_other, any_other = pair_tables(t_estar, t_gstar, t_beta, t_mur, t_model)
-    pair_in, pair_out, pair_idx, pair_touched = pair_scratch(T)
+    fac = pair_tables(tab.e_star, tab.g_star, tab.beta, tab.mu_r, tab.model)
+    dom = Domain(lo, hi, periodic, length, inv_length)
+    scr = pair_scratch(T)
     if P > 0:
         plane_near_flags(s_pos, s_rad, p_point, p_normal, skin, p_near, T)
     for s in range(nsteps):
@@ -1540,30 +1468,8 @@ def run_chunk(ctl, sph, bod, tab, planes, cur, spare, work, sensors, meshes, slo
             else:
                 outside = wrap_and_check(s_pos, lo, hi, periodic, s_ref, True)
             b_off, b_j, b_uid, b_ht, b_hr, b_row = build_neighbour_list(
-                s_pos,
-                s_rad,
-                s_uid,
-                s_body,
-                lo,
-                hi,
-                periodic,
-                skin,
-                T,
-                b_off,
-                b_j,
-                b_uid,
-                b_ht,
-                b_hr,
-                b_row,
-                a_off,
-                a_j,
-                a_uid,
-                a_ht,
-                a_hr,
-                a_row,
-                row_of_uid,
-                use_hr,
-                bounds,
+                sph, ctl, NeighbourList(b_off, b_j, b_uid, b_ht, b_hr, b_row),
+                NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row), work,
             )
             a_off, a_j, a_uid, a_ht, a_hr, a_row, b_off, b_j, b_uid, b_ht, b_hr, b_row = (
                 b_off,
@@ -1590,89 +1496,12 @@ def run_chunk(ctl, sph, bod, tab, planes, cur, spare, work, sensors, meshes, slo
             if outside > 0:
                 flags[F_REMOVE_PENDING] = 1
         # forces
-        pair_forces(
-            s_pos,
-            s_vel,
-            s_omg,
-            s_rad,
-            s_mat,
-            s_meff,
-            s_ieff,
-            a_off,
-            a_j,
-            a_ht,
-            a_hr,
-            periodic,
-            length,
-            inv_length,
-            t_estar,
-            t_gstar,
-            t_mus,
-            t_mur,
-            t_etar,
-            t_model,
-            t_cn,
-            t_gt,
-            t_mucdt,
-            t_other,
-            any_other,
-            dt,
-            fbuf,
-            tbuf,
-            bounds,
-            T,
-            pair_in,
-            pair_out,
-            pair_idx,
-            pair_touched,
-        )
+        pair_forces(sph, NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row), dom, tab, fac, dt, work, T, scr)
         kick_fused = (not rigid) and mesh_mat.shape[0] == 0
         for t in range(T):
             err[t, 0] = -1
         finish_forces(
-            s_pos,
-            s_vel,
-            s_omg,
-            s_rad,
-            s_mat,
-            s_meff,
-            s_ieff,
-            fbuf,
-            tbuf,
-            s_force,
-            s_torque,
-            p_point,
-            p_normal,
-            p_mat,
-            p_ref,
-            p_ht,
-            p_hr,
-            use_hr,
-            p_flag,
-            p_near,
-            t_estar,
-            t_gstar,
-            t_cn,
-            t_gt,
-            t_mus,
-            t_mur,
-            t_etar,
-            t_model,
-            t_mucdt,
-            t_other,
-            any_other,
-            dt,
-            wall_part,
-            T,
-            kick_fused,
-            s_invm,
-            s_invI,
-            gravity,
-            err,
-            pair_in,
-            pair_out,
-            pair_idx,
-            pair_touched,
+            sph, work, planes, p_near, use_hr, tab, fac, dt, wall_part, T, kick_fused, gravity, err, scr
         )
         M = mesh_mat.shape[0]
         if M > 0:
@@ -1688,51 +1517,7 @@ def run_chunk(ctl, sph, bod, tab, planes, cur, spare, work, sensors, meshes, slo
                 cand_off, cand_tri = mesh_candidates(s_pos, s_rad, tris_world, skin)
                 tris_cand[:] = tris_world
                 flags[F_MESH_REBUILD] = 0
-            mesh_forces(
-                s_pos,
-                s_vel,
-                s_omg,
-                s_rad,
-                s_mat,
-                s_meff,
-                s_ieff,
-                s_force,
-                s_torque,
-                cand_off,
-                cand_tri,
-                tris_world,
-                tri_mesh,
-                mesh_pose[s],
-                mesh_vel[s],
-                mesh_ref[s],
-                mesh_mat,
-                mc_mesh,
-                mc_normal,
-                mc_valid,
-                mc_ht,
-                mc_hr,
-                t_estar,
-                t_gstar,
-                t_cn,
-                t_gt,
-                t_mus,
-                t_mur,
-                t_etar,
-                t_model,
-                dt,
-                wall_part,
-                P,
-                sc_point,
-                sc_normal,
-                sc_overlap,
-                sc_mesh,
-                sc_tri,
-                sc_map,
-                sc_ht,
-                sc_hr,
-                mesh_count,
-                T,
-            )
+            mesh_forces(sph, meshes, s, cand_off, cand_tri, slots, tab, fac, dt, wall_part, P, scratch, T)
         for w in range(W):
             for c in range(6):
                 v = 0.0

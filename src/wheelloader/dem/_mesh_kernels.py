@@ -54,56 +54,24 @@ def max_corner_move2(a, b):
 
 
 @njit(parallel=True, cache=True)
-def mesh_forces(
-    pos,
-    vel,
-    omg,
-    rad,
-    mat,
-    meff,
-    ieff,
-    s_force,
-    s_torque,
-    cand_off,
-    cand_tri,
-    tris_world,
-    tri_mesh,
-    mesh_pose,
-    mesh_vel,
-    mesh_ref,
-    mesh_mat,
-    mc_mesh,
-    mc_normal,
-    mc_valid,
-    mc_ht,
-    mc_hr,
-    t_estar,
-    t_gstar,
-    t_cn,
-    t_gt,
-    t_mus,
-    t_mur,
-    t_etar,
-    t_model,
-    dt,
-    wall_part,
-    P,
-    sc_point,
-    sc_normal,
-    sc_overlap,
-    sc_mesh,
-    sc_tri,
-    sc_map,
-    sc_ht,
-    sc_hr,
-    count,
-    T,
-):
+def mesh_forces(sph, meshes, step, cand_off, cand_tri, slots, tab, fac, dt, wall_part, P, scr, T):
     """Add the mesh contact forces to ``s_force``/``s_torque``; reactions into ``wall_part[:, P + mesh]``.
 
-    ``sc_*`` are per-thread scratch arrays (T, K, ...); ``count`` (T,) receives each chunk's
-    number of mesh contacts.
+    Containers of :mod:`wheelloader.dem.state`: ``sph`` Spheres (forces added), ``meshes``
+    Meshes (the poses of call step ``step`` are used), ``slots`` MeshSlots, ``tab``
+    PairTables, ``fac`` PairFactors, ``scr`` MeshScratch (per-thread scratch; ``scr.count``
+    (T,) receives each chunk's number of mesh contacts); ``cand_off, cand_tri`` the current
+    sphere-triangle candidates, ``dt`` [s], ``P`` planes before the meshes in ``wall_part``.
     """
+    pos, vel, omg, rad, mat, meff, ieff = sph.pos, sph.vel, sph.omg, sph.rad, sph.mat, sph.meff, sph.ieff
+    s_force, s_torque = sph.force, sph.torque
+    tris_world, tri_mesh, mesh_mat = meshes.tris_world, meshes.tri_mesh, meshes.mat
+    mesh_pose, mesh_vel, mesh_ref = meshes.pose[step], meshes.vel[step], meshes.ref[step]
+    mc_mesh, mc_normal, mc_valid, mc_ht, mc_hr = slots
+    t_estar, t_gstar, t_mus = tab.e_star, tab.g_star, tab.mu_s
+    t_mur, t_etar, t_model = tab.mu_r, tab.eta_r, tab.model
+    t_cn, t_gt = fac.c_n, fac.ratio_t
+    sc_point, sc_normal, sc_overlap, sc_mesh, sc_tri, sc_map, sc_ht, sc_hr, count = scr
     n = pos.shape[0]
     K = mc_mesh.shape[1]
     W = mesh_mat.shape[0]
