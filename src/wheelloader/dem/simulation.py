@@ -34,6 +34,7 @@ from .contact import (
     interaction_table,
     rayleigh_time,
 )
+from .integrator import MESH_WINDOW_STEPS, PoseWindow, tabulate_poses
 from .state import (
     Bodies,
     Meshes,
@@ -51,25 +52,6 @@ from .state import (
 __all__ = ["Box", "Plane", "ForceHistory", "Simulation"]
 
 CHECKPOINT_FORMAT = "wheelloader-dem-1"
-
-#: Steps of mesh poses tabulated at once; one call of the compiled loop never runs past its
-#: window, so the cost of moving meshes is linear in the steps run (and memory bounded).
-MESH_WINDOW_STEPS = 500
-
-
-@dataclass
-class _PoseWindow:
-    """Mesh poses, velocities and sensor reference points for the steps ``first .. first + len - 1``."""
-
-    key: tuple[Any, ...]
-    first: int
-    pose: np.ndarray
-    vel: np.ndarray
-    ref: np.ndarray
-
-    @property
-    def end(self) -> int:
-        return self.first + self.pose.shape[0]
 
 
 def _vec3(name: str, value: Any) -> np.ndarray:
@@ -432,7 +414,7 @@ class Simulation:
         self._cand_off = np.zeros(1, dtype=np.int64)
         self._cand_tri = np.zeros(0, dtype=np.int64)
         self._mesh_contacts = 0
-        self._pose_window: _PoseWindow | None = None
+        self._pose_window: PoseWindow | None = None
         self._fbuf: np.ndarray | None = None
         self._tbuf: np.ndarray | None = None
         self._use_hr = False
@@ -1101,35 +1083,17 @@ class Simulation:
         if not self.meshes:
             return nsteps
         win = self._pose_window
-        if win is not None and win.key == self._pose_key(dt) and win.first <= self.step_count < win.end:
+        if win is not None and win.holds(self._pose_key(dt), self.step_count):
             return min(nsteps, win.end - self.step_count)
         return min(nsteps, MESH_WINDOW_STEPS)
 
-    def _mesh_poses(self, nsteps: int, dt: float) -> _PoseWindow:
-        """The pose window holding steps ``step_count .. step_count + nsteps - 1`` (tabulated anew
-        only when the last one does not; an early return of the compiled loop reuses it)."""
+    def _mesh_poses(self, nsteps: int, dt: float) -> PoseWindow:
+        """The pose window holding the next ``nsteps`` steps (tabulated anew only when the last
+        one does not; an early return of the compiled loop reuses it)."""
         key = self._pose_key(dt)
-        win = self._pose_window
-        if win is not None and win.key == key and win.first <= self.step_count and (
-            self.step_count + nsteps <= win.end
-        ):
-            return win
-        S, M = nsteps, len(self.meshes)
-        pose = np.zeros((S, M, 7))
-        vel = np.zeros((S, M, 6))
-        ref = np.zeros((S, M, 3))
-        times = self._t_ref + (self.step_count + 1 + np.arange(S) - self._step_ref) * dt
-        for k, mesh in enumerate(self.meshes):
-            if mesh.motion is None:
-                pose[:, k, 3] = 1.0
-                ref[:, k] = mesh.reference_point
-                continue
-            x, q = mesh.motion.poses(times)
-            v, w = mesh.motion.velocities(times)
-            pose[:, k, :3], pose[:, k, 3:] = x, q
-            vel[:, k, :3], vel[:, k, 3:] = v, w
-            ref[:, k] = x + np.einsum("kij,j->ki", quat_to_matrix(q), mesh.reference_point)
-        self._pose_window = _PoseWindow(key, self.step_count, pose, vel, ref)
+        if self._pose_window is None or not self._pose_window.holds(key, self.step_count, nsteps):
+            times = self._t_ref + (self.step_count + 1 + np.arange(nsteps) - self._step_ref) * dt
+            self._pose_window = tabulate_poses(self.meshes, key, self.step_count, times)
         return self._pose_window
 
     @property
