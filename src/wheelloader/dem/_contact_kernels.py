@@ -19,7 +19,15 @@ from .contact import (
     rolling_torque_epsd,
 )
 
-__all__ = ["quat_to_matrix", "wall_contact"]
+__all__ = ["ROLLING_INERTIA_FACTOR", "quat_to_matrix", "wall_contact"]
+
+#: Moment of inertia of a solid sphere about a tangent axis through its contact point, in
+#: units of m r^2: 2/5 about the centre plus 1 (parallel-axis theorem). The epsd rolling
+#: damping takes it as the rolling inertia I_r = 1.4 m r^2 of a sphere on a wall and
+#: I_r = 1.4 (m_i r_i^2)(m_j r_j^2) / (m_i r_i^2 + m_j r_j^2) for a pair (Ai, Chen, Rotter and
+#: Ooi, "Assessment of rolling resistance models in discrete element simulations", Powder
+#: Technol. 206 (2011) 269-282, with solid spheres).
+ROLLING_INERTIA_FACTOR = 1.4
 
 
 @njit(inline="always", cache=True)
@@ -142,5 +150,5 @@ def _other_rolling_wall(
     wn = wrx * nx + wry * ny + wrz * nz
     return rolling_torque_epsd(
         hr3[ha, hb], nx, ny, nz, wrx - wn * nx, wry - wn * ny, wrz - wn * nz, kn, fe, ri, mu_r, eta_r,
-        1.4 * m_i * ri * ri, dt,
+        ROLLING_INERTIA_FACTOR * m_i * ri * ri, dt,
     )

@@ -1,4 +1,9 @@
-"""Compiled time-step kernels of the DEM engine (numba).
+"""Compiled time loop of the DEM engine (numba): pair and plane forces and :func:`run_chunk`.
+
+The loop takes the containers of :mod:`wheelloader.dem.state` whole. Its pieces live in
+sibling modules that do not import this one: the neighbour list in ``_neighbour_kernels``,
+the integration in ``_integrate_kernels``, the mesh contacts in ``_mesh_kernels`` and the
+shared wall contact in ``_contact_kernels``.
 
 Layout (all arrays contiguous, internal order = spatially sorted order):
 
@@ -29,8 +34,25 @@ import numpy as np
 from numba import njit, prange
 
 from ._cache import invalidate_stale_kernel_cache
-from ._contact_kernels import _other_rolling_wall, quat_to_matrix
+from ._contact_kernels import ROLLING_INERTIA_FACTOR, _other_rolling_wall
+from ._integrate_kernels import (
+    ERR_MOVED_TOO_FAR,
+    ERR_NONFINITE,
+    _first_error,
+    _half_kick,
+    check_sphere_moves,
+    count_outside,
+    kick_drift_bodies,
+    kick_drift_spheres,
+    kick_spheres,
+    max_displacement2,
+    reduce_bodies,
+    update_clump_spheres,
+    wrap_and_check,
+    wrap_bodies,
+)
 from ._mesh_kernels import max_corner_move2, mesh_forces, pose_triangles
+from ._neighbour_kernels import CONTACT_COST, _min_image, build_neighbour_list, chunk_bounds
 from .contact import (
     ROLL_CDT,
     ROLL_EDEM_STANDARD,
@@ -45,6 +67,21 @@ from .state import ChunkResult, Domain, NeighbourList, PairFactors, PairScratch
 
 invalidate_stale_kernel_cache()
 
+# re-exported: the names callers use from this module
+__all__ = [
+    "CONTACT_COST",
+    "ERR_MOVED_TOO_FAR",
+    "ERR_NONFINITE",
+    "build_neighbour_list",
+    "chunk_bounds",
+    "finish_forces",
+    "pair_forces",
+    "pair_scratch",
+    "pair_tables",
+    "plane_near_flags",
+    "run_chunk",
+]
+
 # flags array (int64) entries, persistent between calls and saved in checkpoints
 F_FORCE_REBUILD = 0
 F_SORT_PENDING = 1
@@ -57,446 +94,10 @@ F_MESH_REBUILD = 7
 F_MESH_POSED = 8
 N_FLAGS = 9
 
-# extra weight of a pair in contact over a listed pair out of contact when the pair loop's
-# rows are split between threads. Timed alone a contact costs ~7x a listed pair, but on the
-# settle case (2 threads) weight 2 ran best: fall +12-19 %, settled bed -3 % (weight 6: fall
-# +10 %, bed -8 %), as the rest of a step is split by sphere count
-CONTACT_COST = 2
-
 STATUS_DONE = 0
 STATUS_ERROR = 1
 STATUS_HOUSEKEEPING = 2
 
-ERR_NONFINITE = 1
-ERR_MOVED_TOO_FAR = 2
-
-
-# ----------------------------------------------------------------------------- small helpers
-@njit(inline="always", cache=True)
-def _min_image(d, per, length, inv_length):
-    if per:
-        d -= length * math.floor(d * inv_length + 0.5)
-    return d
-
-
-@njit(inline="always", cache=True)
-def _cell_coord(x, lo, inv_cs, nc, per, length):
-    u = x - lo
-    if per:
-        u -= length * math.floor(u / length)
-    c = int(math.floor(u * inv_cs))
-    if c < 0:
-        c = 0
-    if c >= nc:
-        c = nc - 1
-    return c
-
-
-@njit(inline="always", cache=True)
-def _omega_from_L(q0, q1, q2, q3, invI, Lx, Ly, Lz):
-    """World angular velocity w = R diag(1/I) R^T L [rad/s] of a body with orientation q."""
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = quat_to_matrix(q0, q1, q2, q3)
-    bx = (r00 * Lx + r10 * Ly + r20 * Lz) * invI[0]
-    by = (r01 * Lx + r11 * Ly + r21 * Lz) * invI[1]
-    bz = (r02 * Lx + r12 * Ly + r22 * Lz) * invI[2]
-    return (r00 * bx + r01 * by + r02 * bz, r10 * bx + r11 * by + r12 * bz, r20 * bx + r21 * by + r22 * bz)
-
-
-@njit(inline="always", cache=True)
-def _rotate_quat(q0, q1, q2, q3, wx, wy, wz, h):
-    """exp(h w) * q: rotate the orientation q by the angle h|w| about w (world frame)."""
-    wm = math.sqrt(wx * wx + wy * wy + wz * wz)
-    ang = 0.5 * h * wm
-    if wm > 0.0:
-        s = math.sin(ang) / wm
-    else:
-        s = 0.5 * h
-    c = math.cos(ang)
-    px = s * wx
-    py = s * wy
-    pz = s * wz
-    r0 = c * q0 - px * q1 - py * q2 - pz * q3
-    r1 = c * q1 + px * q0 + py * q3 - pz * q2
-    r2 = c * q2 - px * q3 + py * q0 + pz * q1
-    r3 = c * q3 + px * q2 - py * q1 + pz * q0
-    nrm = 1.0 / math.sqrt(r0 * r0 + r1 * r1 + r2 * r2 + r3 * r3)
-    return r0 * nrm, r1 * nrm, r2 * nrm, r3 * nrm
-
-
-@njit(cache=True)
-def chunk_bounds(n, T, out):
-    """Split range(n) into T contiguous chunks: out (T+1,)."""
-    for t in range(T + 1):
-        out[t] = (n * t) // T
-
-
-# ----------------------------------------------------------------------------- neighbour list
-@njit(cache=True)
-def _grid(lo, hi, cs_min, n):
-    nc = np.empty(3, dtype=np.int64)
-    cs = cs_min
-    while True:
-        total = 1
-        for a in range(3):
-            k = int(math.floor((hi[a] - lo[a]) / cs))
-            if k < 1:
-                k = 1
-            nc[a] = k
-            total *= k
-        if total <= 8 * n + 4096:
-            break
-        cs *= 1.26
-    inv = np.empty(3)
-    for a in range(3):
-        inv[a] = nc[a] / (hi[a] - lo[a])
-    return nc, inv
-
-
-@njit(parallel=True, cache=True)
-def _bin_spheres(pos, lo, inv_cs, nc, periodic, length, cell_of, T):
-    n = pos.shape[0]
-    for t in prange(T):
-        for i in range((n * t) // T, (n * (t + 1)) // T):
-            cx = _cell_coord(pos[i, 0], lo[0], inv_cs[0], nc[0], periodic[0], length[0])
-            cy = _cell_coord(pos[i, 1], lo[1], inv_cs[1], nc[1], periodic[1], length[1])
-            cz = _cell_coord(pos[i, 2], lo[2], inv_cs[2], nc[2], periodic[2], length[2])
-            cell_of[i] = (cz * nc[1] + cy) * nc[0] + cx
-
-
-@njit(cache=True)
-def _neighbour_range(c, nc, per):
-    """First, count of neighbour cell coordinates along one axis (wrapped if periodic)."""
-    if per:
-        return c - 1, 3
-    a = c - 1 if c > 0 else 0
-    b = c + 1 if c + 1 < nc else nc - 1
-    return a, b - a + 1
-
-
-@njit(inline="always", cache=True)
-def _wrap_cell(c, nc):
-    """Cell coordinate c in -1 .. nc wrapped into 0 .. nc-1 (periodic axes)."""
-    if c < 0:
-        return c + nc
-    if c >= nc:
-        return c - nc
-    return c
-
-
-@njit(parallel=True, cache=True)
-def _scan_pairs(
-    once,
-    pos,
-    rad,
-    uid,
-    body,
-    cell_of,
-    cell_start,
-    cell_items,
-    nc,
-    periodic,
-    length,
-    inv_length,
-    skin,
-    counts,
-    touch,
-    off,
-    out_j,
-    used,
-    T,
-):
-    """Find the half-list partners of every sphere: row i gets ``counts[i]`` of them, sorted by uid.
-
-    ``once``: a single pass; thread t writes its rows one after another into ``out_j[t]``
-    (T, cap) and the entries used into ``used[t]`` (more than cap: it overflowed, and the
-    caller runs the other mode). Otherwise ``out_j`` (1, total) is the final list, row i at
-    ``off[i]`` (``counts`` from a pass ``once``). ``touch[i]``: how many of row i's partners
-    overlap sphere i now (contacts cost the pair loop several times a listed pair).
-    """
-    n = pos.shape[0]
-    px = periodic[0]
-    py = periodic[1]
-    pz = periodic[2]
-    lx = length[0]
-    ly = length[1]
-    lz = length[2]
-    ilx = inv_length[0]
-    ily = inv_length[1]
-    ilz = inv_length[2]
-    cap = out_j.shape[1]
-    for t in prange(T):
-        w = 0
-        for i in range((n * t) // T, (n * (t + 1)) // T):
-            ci = cell_of[i]
-            cx = ci % nc[0]
-            cy = (ci // nc[0]) % nc[1]
-            cz = ci // (nc[0] * nc[1])
-            xi = pos[i, 0]
-            yi = pos[i, 1]
-            zi = pos[i, 2]
-            ri = rad[i] + skin
-            ui = uid[i]
-            bi = body[i]
-            r_touch = rad[i]
-            cnt = 0
-            ntouch = 0
-            if once:
-                orow = np.int64(t)
-                k0 = w
-                k_end = cap
-            else:
-                orow = 0
-                k0 = off[i]
-                k_end = off[i + 1]
-            az, nz_ = _neighbour_range(cz, nc[2], periodic[2])
-            ay, ny_ = _neighbour_range(cy, nc[1], periodic[1])
-            ax, nx_ = _neighbour_range(cx, nc[0], periodic[0])
-            # neighbour cells wrapped by compare-and-add (an integer modulo per cell was most
-            # of the scan's time); the x-neighbours of a row of cells are consecutive cells, so
-            # their items form one range (two where a periodic x axis wraps)
-            x_lo = ax
-            x_hi = ax + nx_ - 1
-            split = x_lo < 0 or x_hi >= nc[0]
-            for dz in range(nz_):
-                z = _wrap_cell(az + dz, nc[2])
-                for dy in range(ny_):
-                    y = _wrap_cell(ay + dy, nc[1])
-                    row = (z * nc[1] + y) * nc[0]
-                    for part in range(2 if split else 1):
-                        if not split:
-                            k_a = cell_start[row + x_lo]
-                            k_b = cell_start[row + x_hi + 1]
-                        elif part == 0:
-                            # the cells inside the axis
-                            k_a = cell_start[row + max(x_lo, 0)]
-                            k_b = cell_start[row + min(x_hi, nc[0] - 1) + 1]
-                        elif x_lo < 0:
-                            k_a = cell_start[row + nc[0] - 1]
-                            k_b = cell_start[row + nc[0]]
-                        else:
-                            k_a = cell_start[row]
-                            k_b = cell_start[row + 1]
-                        for kk in range(k_a, k_b):
-                            # unsigned indices (no negative-index wraparound) and no branch on
-                            # the pair tests, which are unpredictable
-                            j = np.uint64(cell_items[np.uint64(kk)])
-                            ddx = _min_image(xi - pos[j, 0], px, lx, ilx)
-                            ddy = _min_image(yi - pos[j, 1], py, ly, ily)
-                            ddz = _min_image(zi - pos[j, 2], pz, lz, ilz)
-                            rj = rad[j]
-                            cut = ri + rj
-                            dd = ddx * ddx + ddy * ddy + ddz * ddz
-                            uj = uid[j]
-                            listed = (uj > ui) & (body[j] != bi) & (dd < cut * cut)
-                            # a slot past the row's end (fill) or the buffer's (once) is
-                            # never needed: the row has exactly its partners' slots, or the
-                            # buffer overflowed and the caller fills the list again
-                            if k0 + cnt < k_end:
-                                out_j[orow, k0 + cnt] = j
-                            r_t = r_touch + rj
-                            ntouch += listed & (dd < r_t * r_t)
-                            cnt += listed
-            counts[i] = cnt
-            touch[i] = ntouch
-            if k0 + cnt <= k_end:
-                # insertion sort of the row by partner uid (rows are short)
-                for p in range(k0 + 1, k0 + cnt):
-                    kj = out_j[orow, p]
-                    ku = uid[kj]
-                    q = p - 1
-                    while q >= k0 and uid[out_j[orow, q]] > ku:
-                        out_j[orow, q + 1] = out_j[orow, q]
-                        q -= 1
-                    out_j[orow, q + 1] = kj
-            w += cnt
-        used[t] = w
-
-
-@njit(parallel=True, cache=True)
-def _copy_rows(tmp_j, used, off, nb_j, nb_uid, uid, n, T):
-    """Copy each thread's rows (written one after another by :func:`_scan_pairs` ``once``) into the list."""
-    for t in prange(T):
-        base = off[(n * t) // T]
-        for q in range(used[t]):
-            j = tmp_j[t, q]
-            nb_j[base + q] = j
-            nb_uid[base + q] = uid[j]
-
-
-@njit(parallel=True, cache=True)
-def _list_uids(nb_j, nb_uid, uid, total, T):
-    """Partner uids of the first ``total`` list slots."""
-    for t in prange(T):
-        for k in range((total * t) // T, (total * (t + 1)) // T):
-            nb_uid[k] = uid[nb_j[k]]
-
-
-@njit(parallel=True, cache=True)
-def _merge_history(uid, off, nb_uid, ht, hr, row_of_uid, old_off, old_uid, old_ht, old_hr, use_hr, T):
-    """Copy each surviving pair's history from the old list into the new one (both rows sorted)."""
-    n = uid.shape[0]
-    for t in prange(T):
-        for i in range((n * t) // T, (n * (t + 1)) // T):
-            o = row_of_uid[uid[i]]
-            p = 0
-            pe = 0
-            if o >= 0:
-                p = old_off[o]
-                pe = old_off[o + 1]
-            for k in range(off[i], off[i + 1]):
-                u = nb_uid[k]
-                while p < pe and old_uid[p] < u:
-                    p += 1
-                if p < pe and old_uid[p] == u:
-                    ht[k, 0] = old_ht[p, 0]
-                    ht[k, 1] = old_ht[p, 1]
-                    ht[k, 2] = old_ht[p, 2]
-                    if use_hr:
-                        hr[k, 0] = old_hr[p, 0]
-                        hr[k, 1] = old_hr[p, 1]
-                        hr[k, 2] = old_hr[p, 2]
-                else:
-                    ht[k, 0] = 0.0
-                    ht[k, 1] = 0.0
-                    ht[k, 2] = 0.0
-                    if use_hr:
-                        hr[k, 0] = 0.0
-                        hr[k, 1] = 0.0
-                        hr[k, 2] = 0.0
-
-
-@njit(cache=True)
-def build_neighbour_list(sph, ctl, new, old, work):
-    """Rebuild the half Verlet list into the spare buffers, merging history from the current list.
-
-    ``sph``: :class:`~wheelloader.dem.state.Spheres`; ``ctl``: the
-    :class:`~wheelloader.dem.state.RunControl` (domain, skin, threads, epsd history);
-    ``old``: the current :class:`~wheelloader.dem.state.NeighbourList`; the new list is
-    written into the spare one ``new`` (arrays grown if too small). Returns the new
-    :class:`~wheelloader.dem.state.NeighbourList` (possibly reallocated arrays).
-    ``work.bounds`` (T+1,) receives row chunk limits with balanced pair counts.
-    """
-    pos, rad, uid, body = sph.pos, sph.rad, sph.uid, sph.body
-    lo, hi, periodic, skin, T, use_hr = ctl.lo, ctl.hi, ctl.periodic, ctl.skin, ctl.threads, ctl.use_hr
-    off, nb_j, nb_uid, nb_ht, nb_hr, row_uid = new
-    old_off, old_j, old_uid, old_ht, old_hr, old_row_uid = old
-    row_of_uid, bounds = work.row_of_uid, work.bounds
-    n = pos.shape[0]
-    length = hi - lo
-    inv_length = 1.0 / length
-    rmax = 0.0
-    for i in range(n):
-        if rad[i] > rmax:
-            rmax = rad[i]
-    nc, inv_cs = _grid(lo, hi, 2.0 * rmax + skin, n)
-    ncell = nc[0] * nc[1] * nc[2]
-    cell_of = np.empty(n, dtype=np.int64)
-    _bin_spheres(pos, lo, inv_cs, nc, periodic, length, cell_of, T)
-    cell_start = np.zeros(ncell + 1, dtype=np.int64)
-    for i in range(n):
-        cell_start[cell_of[i] + 1] += 1
-    for c in range(ncell):
-        cell_start[c + 1] += cell_start[c]
-    fillp = cell_start[:-1].copy()
-    cell_items = np.empty(n, dtype=np.int64)
-    for i in range(n):
-        c = cell_of[i]
-        cell_items[fillp[c]] = i
-        fillp[c] += 1
-    counts = np.empty(n, dtype=np.int64)
-    touch = np.empty(n, dtype=np.int64)
-    used = np.empty(T, dtype=np.int64)
-    # one pass into per-thread buffers sized from the last list (+50 %); if one overflows
-    # (the first build, or a sudden compaction) a second pass fills the list at known offsets
-    cap = (3 * old_off[old_off.shape[0] - 1]) // (2 * T) + 1024 if old_off.shape[0] > 0 else 1024
-    tmp_j = np.empty((T, cap), dtype=np.int32)
-    _scan_pairs(
-        True,
-        pos,
-        rad,
-        uid,
-        body,
-        cell_of,
-        cell_start,
-        cell_items,
-        nc,
-        periodic,
-        length,
-        inv_length,
-        skin,
-        counts,
-        touch,
-        off,
-        tmp_j,
-        used,
-        T,
-    )
-    if off.shape[0] != n + 1:
-        off = np.empty(n + 1, dtype=np.int64)
-        row_uid = np.empty(n, dtype=np.int64)
-    off[0] = 0
-    for i in range(n):
-        off[i + 1] = off[i] + counts[i]
-    total = off[n]
-    if total > nb_j.shape[0]:
-        cap_list = int(total * 1.3) + 64
-        nb_j = np.empty(cap_list, dtype=np.int32)
-        nb_uid = np.empty(cap_list, dtype=np.int64)
-        nb_ht = np.empty((cap_list, 3))
-        if use_hr:
-            nb_hr = np.empty((cap_list, 3))
-    overflow = False
-    for t in range(T):
-        if used[t] > cap:
-            overflow = True
-    if overflow:
-        _scan_pairs(
-            False,
-            pos,
-            rad,
-            uid,
-            body,
-            cell_of,
-            cell_start,
-            cell_items,
-            nc,
-            periodic,
-            length,
-            inv_length,
-            skin,
-            counts,
-            touch,
-            off,
-            nb_j.reshape((1, nb_j.shape[0])),
-            used,
-            T,
-        )
-        _list_uids(nb_j, nb_uid, uid, total, T)
-    else:
-        _copy_rows(tmp_j, used, off, nb_j, nb_uid, uid, n, T)
-    # map uid -> row of the old list, then merge
-    for o in range(old_row_uid.shape[0]):
-        row_of_uid[old_row_uid[o]] = o
-    _merge_history(uid, off, nb_uid, nb_ht, nb_hr, row_of_uid, old_off, old_uid, old_ht, old_hr, use_hr, T)
-    for o in range(old_row_uid.shape[0]):
-        row_of_uid[old_row_uid[o]] = -1
-    for i in range(n):
-        row_uid[i] = uid[i]
-    # balance the pair loop: thread t gets rows of about 1/T of the estimated cost, a listed
-    # pair counting 1 and a pair in contact CONTACT_COST more (a falling column has its
-    # contacts in the impact zone only, so equal pair counts would leave one thread waiting)
-    weight = total + CONTACT_COST * np.sum(touch)
-    bounds[0] = 0
-    r = 0
-    acc = 0
-    for t in range(1, T):
-        target = (weight * t) // T
-        while r < n and acc < target:
-            acc += off[r + 1] - off[r] + CONTACT_COST * touch[r]
-            r += 1
-        bounds[t] = r
-    bounds[T] = n
-    return NeighbourList(off, nb_j, nb_uid, nb_ht, nb_hr, row_uid)
 
 
 # ----------------------------------------------------------------------------- forces
@@ -753,7 +354,7 @@ def _other_rolling(X, Y, c, i, j, k, hr, model, mu_r, eta_r, dt):
     jj = mej * rj * rj
     rx, ry, rz = rolling_torque_epsd(
         hr[k], nx, ny, nz, wrx, wry, wrz, Y[_col(c, 14)], Y[_col(c, 13)], ri * rj / (ri + rj), mu_r,
-        eta_r, 1.4 * ii * jj / (ii + jj), dt,
+        eta_r, ROLLING_INERTIA_FACTOR * ii * jj / (ii + jj), dt,
     )
     return rx, ry, rz, -rx, -ry, -rz
 
@@ -1104,280 +705,6 @@ def plane_near_flags(pos, rad, p_point, p_normal, reach, out, T):
                 if h < rad[i] + reach:
                     bits |= np.int64(1) << p
             out[i] = bits
-
-
-# ----------------------------------------------------------------------------- integration
-@njit(parallel=True, cache=True)
-def kick_drift_spheres(pos, vel, omg, rad, invm, invI, s_force, s_torque, gravity, dt, err, ref, md, T):
-    """Half kick with the last forces, then a full drift; flags non-finite or > radius moves.
-
-    ``err`` (T, 2): sphere index and kind of the first offending sphere per chunk (-1 if none).
-    ``md`` (T,) receives each chunk's largest squared displacement from ``ref`` (the
-    positions at the last neighbour build) [m^2], so no separate pass is needed.
-    """
-    n = pos.shape[0]
-    h = 0.5 * dt
-    for t in prange(T):
-        err[t, 0] = -1
-        err[t, 1] = 0
-        m2 = 0.0
-        for i0 in range((n * t) // T, (n * (t + 1)) // T):
-            i = np.uint64(i0)
-            im = invm[i]
-            vx = vel[i, 0] + h * (s_force[i, 0] * im + gravity[0])
-            vy = vel[i, 1] + h * (s_force[i, 1] * im + gravity[1])
-            vz = vel[i, 2] + h * (s_force[i, 2] * im + gravity[2])
-            vel[i, 0] = vx
-            vel[i, 1] = vy
-            vel[i, 2] = vz
-            ii = invI[i]
-            omg[i, 0] += h * s_torque[i, 0] * ii
-            omg[i, 1] += h * s_torque[i, 1] * ii
-            omg[i, 2] += h * s_torque[i, 2] * ii
-            dx = dt * vx
-            dy = dt * vy
-            dz = dt * vz
-            d2 = dx * dx + dy * dy + dz * dz
-            if not (d2 <= rad[i] * rad[i]):
-                if err[t, 0] < 0:
-                    err[t, 0] = i0
-                    err[t, 1] = ERR_NONFINITE if not math.isfinite(d2) else ERR_MOVED_TOO_FAR
-            px = pos[i, 0] + dx
-            py = pos[i, 1] + dy
-            pz = pos[i, 2] + dz
-            pos[i, 0] = px
-            pos[i, 1] = py
-            pos[i, 2] = pz
-            ex = px - ref[i, 0]
-            ey = py - ref[i, 1]
-            ez = pz - ref[i, 2]
-            e2 = ex * ex + ey * ey + ez * ez
-            if not (e2 <= m2):
-                m2 = e2
-        md[t] = m2
-
-
-@njit(cache=True)
-def _half_kick(i_start, i_end, vel, omg, invm, invI, s_force, s_torque, gravity, h, err, t):
-    """Half kick ``h`` [s] of spheres i_start .. i_end; the first non-finite one goes to ``err[t]``."""
-    for i0 in range(i_start, i_end):
-        i = np.uint64(i0)
-        im = invm[i]
-        ii = invI[i]
-        vel[i, 0] += h * (s_force[i, 0] * im + gravity[0])
-        vel[i, 1] += h * (s_force[i, 1] * im + gravity[1])
-        vel[i, 2] += h * (s_force[i, 2] * im + gravity[2])
-        omg[i, 0] += h * s_torque[i, 0] * ii
-        omg[i, 1] += h * s_torque[i, 1] * ii
-        omg[i, 2] += h * s_torque[i, 2] * ii
-        s = vel[i, 0] + vel[i, 1] + vel[i, 2] + omg[i, 0] + omg[i, 1] + omg[i, 2]
-        if not math.isfinite(s) and err[t, 0] < 0:
-            err[t, 0] = i0
-            err[t, 1] = ERR_NONFINITE
-
-
-@njit(parallel=True, cache=True)
-def kick_spheres(vel, omg, invm, invI, s_force, s_torque, gravity, dt, err, T):
-    """Second half kick of velocity Verlet; flags non-finite velocities."""
-    n = vel.shape[0]
-    for t in prange(T):
-        _half_kick(
-            (n * t) // T, (n * (t + 1)) // T, vel, omg, invm, invI, s_force, s_torque, gravity, 0.5 * dt,
-            err, t,
-        )
-
-
-@njit(parallel=True, cache=True)
-def reduce_bodies(b_pos, b_start, s_pos, s_force, s_torque, b_force, b_torque, T):
-    """Total force and torque (about the centre of mass) on each clump from its spheres."""
-    nb = b_pos.shape[0]
-    for t in prange(T):
-        for b in range((nb * t) // T, (nb * (t + 1)) // T):
-            fx = 0.0
-            fy = 0.0
-            fz = 0.0
-            tx = 0.0
-            ty = 0.0
-            tz = 0.0
-            for s in range(b_start[b], b_start[b + 1]):
-                rx = s_pos[s, 0] - b_pos[b, 0]
-                ry = s_pos[s, 1] - b_pos[b, 1]
-                rz = s_pos[s, 2] - b_pos[b, 2]
-                sfx = s_force[s, 0]
-                sfy = s_force[s, 1]
-                sfz = s_force[s, 2]
-                fx += sfx
-                fy += sfy
-                fz += sfz
-                tx += s_torque[s, 0] + ry * sfz - rz * sfy
-                ty += s_torque[s, 1] + rz * sfx - rx * sfz
-                tz += s_torque[s, 2] + rx * sfy - ry * sfx
-            b_force[b, 0] = fx
-            b_force[b, 1] = fy
-            b_force[b, 2] = fz
-            b_torque[b, 0] = tx
-            b_torque[b, 1] = ty
-            b_torque[b, 2] = tz
-
-
-@njit(parallel=True, cache=True)
-def update_clump_spheres(
-    b_pos, b_vel, b_L, b_q, b_invI, b_omg, b_start, s_off, s_pos, s_vel, s_omg, positions, T
-):
-    """Sphere velocities (and positions if ``positions``) from the rigid-body state."""
-    nb = b_pos.shape[0]
-    for t in prange(T):
-        for b in range((nb * t) // T, (nb * (t + 1)) // T):
-            q = b_q[b]
-            wx, wy, wz = _omega_from_L(q[0], q[1], q[2], q[3], b_invI[b], b_L[b, 0], b_L[b, 1], b_L[b, 2])
-            b_omg[b, 0] = wx
-            b_omg[b, 1] = wy
-            b_omg[b, 2] = wz
-            r00, r01, r02, r10, r11, r12, r20, r21, r22 = quat_to_matrix(q[0], q[1], q[2], q[3])
-            for s in range(b_start[b], b_start[b + 1]):
-                ox = s_off[s, 0]
-                oy = s_off[s, 1]
-                oz = s_off[s, 2]
-                rx = r00 * ox + r01 * oy + r02 * oz
-                ry = r10 * ox + r11 * oy + r12 * oz
-                rz = r20 * ox + r21 * oy + r22 * oz
-                if positions:
-                    s_pos[s, 0] = b_pos[b, 0] + rx
-                    s_pos[s, 1] = b_pos[b, 1] + ry
-                    s_pos[s, 2] = b_pos[b, 2] + rz
-                s_vel[s, 0] = b_vel[b, 0] + wy * rz - wz * ry
-                s_vel[s, 1] = b_vel[b, 1] + wz * rx - wx * rz
-                s_vel[s, 2] = b_vel[b, 2] + wx * ry - wy * rx
-                s_omg[s, 0] = wx
-                s_omg[s, 1] = wy
-                s_omg[s, 2] = wz
-
-
-@njit(parallel=True, cache=True)
-def kick_drift_bodies(b_pos, b_vel, b_L, b_q, b_invm, b_invI, b_force, b_torque, gravity, dt, drift, T):
-    """Half kick of the clumps (linear velocity, world angular momentum) and, if ``drift``, a drift.
-
-    The orientation is advanced with the implicit-midpoint angular velocity: the
-    spin at the half-rotated orientation (angular momentum held fixed during the
-    drift), a second-order, time-reversible update that keeps |q| = 1.
-    """
-    nb = b_pos.shape[0]
-    h = 0.5 * dt
-    for t in prange(T):
-        for b in range((nb * t) // T, (nb * (t + 1)) // T):
-            im = b_invm[b]
-            for a in range(3):
-                b_vel[b, a] += h * (b_force[b, a] * im + gravity[a])
-                b_L[b, a] += h * b_torque[b, a]
-            if drift:
-                for a in range(3):
-                    b_pos[b, a] += dt * b_vel[b, a]
-                q = b_q[b]
-                invI = b_invI[b]
-                Lx = b_L[b, 0]
-                Ly = b_L[b, 1]
-                Lz = b_L[b, 2]
-                q0 = q[0]
-                q1 = q[1]
-                q2 = q[2]
-                q3 = q[3]
-                wx, wy, wz = _omega_from_L(q0, q1, q2, q3, invI, Lx, Ly, Lz)
-                # two fixed-point passes of the implicit midpoint rule
-                for _ in range(2):
-                    h0, h1, h2, h3 = _rotate_quat(q0, q1, q2, q3, wx, wy, wz, h)
-                    wx, wy, wz = _omega_from_L(h0, h1, h2, h3, invI, Lx, Ly, Lz)
-                r0, r1, r2, r3 = _rotate_quat(q0, q1, q2, q3, wx, wy, wz, dt)
-                q[0] = r0
-                q[1] = r1
-                q[2] = r2
-                q[3] = r3
-
-
-@njit(parallel=True, cache=True)
-def max_displacement2(pos, ref, T, out):
-    """Largest squared displacement of any sphere since the last neighbour build [m^2]."""
-    n = pos.shape[0]
-    for t in prange(T):
-        m = 0.0
-        for i in range((n * t) // T, (n * (t + 1)) // T):
-            dx = pos[i, 0] - ref[i, 0]
-            dy = pos[i, 1] - ref[i, 1]
-            dz = pos[i, 2] - ref[i, 2]
-            d2 = dx * dx + dy * dy + dz * dz
-            if not (d2 <= m):
-                m = d2
-        out[t] = m
-    m = 0.0
-    for t in range(T):
-        if not (out[t] <= m):
-            m = out[t]
-    return m
-
-
-@njit(cache=True)
-def wrap_and_check(pos, lo, hi, periodic, ref, wrap):
-    """Wrap positions into periodic axes (if ``wrap``), copy them to ``ref``; count points outside the box."""
-    n = pos.shape[0]
-    count = 0
-    for i in range(n):
-        out = False
-        for a in range(3):
-            x = pos[i, a]
-            if periodic[a]:
-                if wrap:
-                    length = hi[a] - lo[a]
-                    x -= length * math.floor((x - lo[a]) / length)
-                    pos[i, a] = x
-            elif x < lo[a] or x > hi[a]:
-                out = True
-            ref[i, a] = x
-        if out:
-            count += 1
-    return count
-
-
-@njit(cache=True)
-def wrap_bodies(b_pos, lo, hi, periodic):
-    """Wrap clump centres into the periodic axes."""
-    for b in range(b_pos.shape[0]):
-        for a in range(3):
-            if periodic[a]:
-                length = hi[a] - lo[a]
-                b_pos[b, a] -= length * math.floor((b_pos[b, a] - lo[a]) / length)
-
-
-@njit(cache=True)
-def count_outside(points, lo, hi, periodic):
-    """Number of points outside the box along a non-periodic axis."""
-    count = 0
-    for i in range(points.shape[0]):
-        for a in range(3):
-            if not periodic[a] and (points[i, a] < lo[a] or points[i, a] > hi[a]):
-                count += 1
-                break
-    return count
-
-
-@njit(parallel=True, cache=True)
-def check_sphere_moves(s_vel, s_rad, dt, err, T):
-    """Flag a sphere whose velocity is non-finite or moves it more than its radius in one step."""
-    n = s_vel.shape[0]
-    for t in prange(T):
-        err[t, 0] = -1
-        err[t, 1] = 0
-        for i in range((n * t) // T, (n * (t + 1)) // T):
-            d2 = (s_vel[i, 0] ** 2 + s_vel[i, 1] ** 2 + s_vel[i, 2] ** 2) * dt * dt
-            if not (d2 <= s_rad[i] * s_rad[i]) and err[t, 0] < 0:
-                err[t, 0] = i
-                err[t, 1] = ERR_NONFINITE if not math.isfinite(d2) else ERR_MOVED_TOO_FAR
-
-
-@njit(cache=True)
-def _first_error(err, T):
-    for t in range(T):
-        if err[t, 0] >= 0:
-            return err[t, 0], err[t, 1]
-    return -1, 0
 
 
 @njit(cache=True)
