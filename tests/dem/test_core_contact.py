@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+import reference_laws as ref
 
 from wheelloader.dem import contact as c
 from wheelloader.errors import InputError
@@ -77,12 +78,12 @@ def test_damping_ratio_and_times():
 def test_normal_force_kernel_is_hertz_and_unclipped():
     e_star, r_star, m_star = 3e6, 0.0025, 1e-3
     d = 1e-5
-    fn, fe, kn = c.normal_force(d, 0.0, e_star, r_star, m_star, -0.2)
+    fn, fe, kn = ref.normal_force(d, 0.0, e_star, r_star, m_star, -0.2)
     assert fe == pytest.approx(4.0 / 3.0 * e_star * math.sqrt(r_star) * d**1.5, rel=1e-12)
     assert fn == pytest.approx(fe)
     assert kn == pytest.approx(4.0 / 3.0 * e_star * math.sqrt(r_star * d))
     # separating fast: the damped force is attractive, as in LIGGGHTS 3.8 (limitForce off)
-    fn, fe, _ = c.normal_force(d, 100.0, e_star, r_star, m_star, -0.2)
+    fn, fe, _ = ref.normal_force(d, 100.0, e_star, r_star, m_star, -0.2)
     gamma_n = 2.0 * math.sqrt(5.0 / 6.0) * 0.2 * math.sqrt(2.0 * e_star * math.sqrt(r_star * d) * m_star)
     assert fn == pytest.approx(fe - gamma_n * 100.0, rel=1e-12)
     assert fn < 0.0
@@ -92,19 +93,19 @@ def test_tangential_kernel_sticks_then_slides_at_coulomb_limit():
     hist = np.zeros(3)
     g_star, r_star, m_star, d, fn, mu, dt = 1e6, 0.0025, 1e-3, 1e-5, 0.1, 0.5, 1e-6
     # sticking: small displacement -> spring force -S_t xi (beta = 0: no damping)
-    ft = c.tangential_force(hist, 0.0, 0.0, 1.0, 1e-3, 0.0, 0.0, d, fn, g_star, r_star, m_star, 0.0, mu, dt)
+    ft = ref.tangential_force(hist, 0.0, 0.0, 1.0, 1e-3, 0.0, 0.0, d, fn, g_star, r_star, m_star, 0.0, mu, dt)
     s_t = 8.0 * g_star * math.sqrt(r_star * d)
     assert ft[0] == pytest.approx(-s_t * 1e-9)
     assert hist[0] == pytest.approx(1e-9)
     # large slip: force magnitude equals mu F_n and the stored displacement is rescaled
-    ft = c.tangential_force(
+    ft = ref.tangential_force(
         hist, 0.0, 0.0, 1.0, 10.0, 0.0, 0.0, d, fn, g_star, r_star, m_star, -0.2, mu, 1e-3
     )
     assert math.hypot(*ft) == pytest.approx(mu * fn, rel=1e-12)
     assert s_t * hist[0] == pytest.approx(mu * fn, rel=1e-12)
     # history in a new tangent plane: projected, its normal component removed (LIGGGHTS 3.8)
     hist[:] = (1e-6, 0.0, 1e-6)
-    c.tangential_force(hist, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, d, 1e9, g_star, r_star, m_star, 0.0, mu, dt)
+    ref.tangential_force(hist, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, d, 1e9, g_star, r_star, m_star, 0.0, mu, dt)
     assert hist[2] == 0.0 and hist[0] == pytest.approx(1e-6, rel=1e-15)
 
 
@@ -129,10 +130,10 @@ def test_fused_kernel_equals_normal_then_tangential():
     n /= np.linalg.norm(n)
     vr = np.array([0.3, -0.1, -0.5])
     d, e_star, g_star, r_star, m_star, beta, mu, dt = 1e-5, 3e6, 1e6, 0.0025, 1e-3, -0.2, 0.5, 1e-5
-    out = c.hertz_mindlin(h1, *n, *vr, d, e_star, g_star, r_star, m_star, beta, mu, dt)
+    out = ref.hertz_mindlin(h1, *n, *vr, d, e_star, g_star, r_star, m_star, beta, mu, dt)
     vn = vr @ n
-    fn, fe, kn = c.normal_force(d, vn, e_star, r_star, m_star, beta)
-    ft = c.tangential_force(h2, *n, *(vr - vn * n), d, fn, g_star, r_star, m_star, beta, mu, dt)
+    fn, fe, kn = ref.normal_force(d, vn, e_star, r_star, m_star, beta)
+    ft = ref.tangential_force(h2, *n, *(vr - vn * n), d, fn, g_star, r_star, m_star, beta, mu, dt)
     assert np.allclose(out[:3], fn * n + np.array(ft), rtol=1e-12, atol=0)
     assert np.allclose(out[6:], (fn, fe, kn), rtol=1e-12)
     assert np.allclose(h1, h2, rtol=1e-12)

@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 import pytest
+import reference_laws as R
 
 from wheelloader.dem import _kernels as K
 from wheelloader.dem import contact as C
@@ -120,8 +121,8 @@ def _reference(pos, vel, omg, rad, mat, meff, ieff, off, nb_j, ht, hr, tab, dt):
     torque = np.zeros((n, 3))
     ht = ht.copy()
     hr = hr.copy()
-    normal_force = C.normal_force.py_func
-    tangential_force = C.tangential_force.py_func
+    normal_force = R.normal_force.py_func
+    tangential_force = R.tangential_force.py_func
     epsd = C.rolling_torque_epsd.py_func
     contacts = sliding = 0
     for i in range(n):
@@ -237,8 +238,8 @@ def test_pair_loop_equals_the_laws_pair_by_pair(threads):
 
 def _plane_reference(pos, vel, omg, rad, mat, meff, ieff, planes, p_ht, p_hr, p_flag, tab, dt):
     """Plane contacts sphere by sphere in pure Python: forces, torques, wall loads, histories."""
-    normal_force = C.normal_force.py_func
-    tangential_force = C.tangential_force.py_func
+    normal_force = R.normal_force.py_func
+    tangential_force = R.tangential_force.py_func
     epsd = C.rolling_torque_epsd.py_func
     n = len(pos)
     force = np.zeros((n, 3))

@@ -80,9 +80,6 @@ __all__ = [
     "rayleigh_time",
     "hertz_restitution",
     "hertz_contact_time",
-    "hertz_normal_force",
-    "normal_force",
-    "tangential_force",
     "rolling_torque_cdt",
     "rolling_torque_constant",
     "rolling_torque_epsd",
@@ -378,77 +375,6 @@ def hertz_contact_time(m_star: float, r_star: float, e_star: float, impact_speed
 
 # ----------------------------------------------------------------------------- compiled kernels
 @njit(inline="always", cache=True)
-def hertz_normal_force(overlap, e_star, r_star):
-    """Elastic Hertz normal force 4/3 E* sqrt(R*) d^1.5 [N] and stiffness S_n = 2 E* sqrt(R* d) [N/m]."""
-    root = math.sqrt(r_star * overlap)
-    return (4.0 / 3.0) * e_star * root * overlap, 2.0 * e_star * root
-
-
-@njit(inline="always", cache=True)
-def normal_force(overlap, vn, e_star, r_star, m_star, beta):
-    """Normal force on i along n (unclipped: LIGGGHTS ``limitForce off``) [N] and its elastic part [N].
-
-    ``vn`` [m/s] is the normal relative velocity (v_i - v_j).n with n from j to i;
-    negative while approaching, so the damping term is repulsive then.
-    Returns ``(fn, fn_elastic, k_n)`` with k_n = 4/3 E* sqrt(R* d) [N/m] (the secant
-    stiffness LIGGGHTS calls ``kn``, used by ``epsd``).
-    """
-    fe, s_n = hertz_normal_force(overlap, e_star, r_star)
-    # beta <= 0: the damping coefficient -2 sqrt(5/6) beta sqrt(S_n m*) is >= 0
-    gamma_n = -2.0 * _SQRT_5_6 * beta * math.sqrt(s_n * m_star)
-    fn = fe - gamma_n * vn
-    return fn, fe, fe / overlap
-
-
-@njit(inline="always", cache=True)
-def tangential_force(hist, nx, ny, nz, vtx, vty, vtz, overlap, fn, g_star, r_star, m_star, beta, mu_s, dt):
-    """Mindlin no-slip tangential force with history, LIGGGHTS 3.8 conventions.
-
-    ``hist`` (3,) is the stored tangential displacement [m] of this contact,
-    updated in place: incremented by ``v_t dt``, then projected into the current
-    tangent plane (its normal component removed), as LIGGGHTS 3.8 does. Returns
-    the tangential force on i ``(ftx, fty, ftz)`` [N].
-    """
-    # increment, then project into the current tangent plane (LIGGGHTS 3.8 order)
-    hx = hist[0] + vtx * dt
-    hy = hist[1] + vty * dt
-    hz = hist[2] + vtz * dt
-    hn = hx * nx + hy * ny + hz * nz
-    hx -= hn * nx
-    hy -= hn * ny
-    hz -= hn * nz
-    s_t = 8.0 * g_star * math.sqrt(r_star * overlap)
-    ftx = -s_t * hx
-    fty = -s_t * hy
-    ftz = -s_t * hz
-    f_shear = s_t * math.sqrt(hx * hx + hy * hy + hz * hz)
-    f_coulomb = mu_s * abs(fn)
-    if f_shear > f_coulomb:
-        # sliding: rescale the spring to the Coulomb limit, no damping
-        if f_shear > 0.0:
-            ratio = f_coulomb / f_shear
-            ftx *= ratio
-            fty *= ratio
-            ftz *= ratio
-            hx = -ftx / s_t
-            hy = -fty / s_t
-            hz = -ftz / s_t
-        else:
-            ftx = 0.0
-            fty = 0.0
-            ftz = 0.0
-    else:
-        gamma_t = -2.0 * _SQRT_5_6 * beta * math.sqrt(s_t * m_star)
-        ftx -= gamma_t * vtx
-        fty -= gamma_t * vty
-        ftz -= gamma_t * vtz
-    hist[0] = hx
-    hist[1] = hy
-    hist[2] = hz
-    return ftx, fty, ftz
-
-
-@njit(inline="always", cache=True)
 def rolling_torque_constant(wx, wy, wz, torque_magnitude, inertia, dt):
     """Constant-magnitude rolling torque opposing the spin ``w`` [rad/s] (EDEM Standard / CDT).
 
@@ -595,7 +521,7 @@ def hertz_mindlin_law(
 ):
     """Normal plus tangential Hertz-Mindlin force on i, without branches (the kernels' form).
 
-    Same law as :func:`normal_force` followed by :func:`tangential_force`: one root
+    The Hertz normal force with viscous damping, then the Mindlin spring with history: one root
     sqrt(R* d) gives S_n = 2 E* sqrt(R* d) and S_t = 8 G* sqrt(R* d), one more the damping
     (``c_n``, ``ratio_t`` from :func:`damping_prefactors`). The stored tangential
     displacement ``h`` [m] is incremented by v_t dt and projected onto the tangent plane;
@@ -642,21 +568,3 @@ def hertz_mindlin_law(
     return (
         fn * nx + ftx, fn * ny + fty, fn * nz + ftz, ftx, fty, ftz, fn, fe, (2.0 / 3.0) * s_n, hx, hy, hz
     )
-
-
-@njit(inline="always", cache=True)
-def hertz_mindlin(hist, nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_star, m_star, beta, mu_s, dt):
-    """:func:`hertz_mindlin_law` with the tangential displacement in ``hist`` (3,) [m], updated in place.
-
-    For single contacts (walls, meshes); ``beta`` [1] is the damping ratio of the
-    restitution. Returns ``(fx, fy, fz, ftx, fty, ftz, fn, fe, kn)`` as the law does.
-    """
-    c_n, ratio_t = damping_prefactors(beta, e_star, g_star)
-    fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz = hertz_mindlin_law(
-        nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_star, m_star, c_n, ratio_t, mu_s,
-        hist[0], hist[1], hist[2], dt,
-    )
-    hist[0] = hx
-    hist[1] = hy
-    hist[2] = hz
-    return fx, fy, fz, ftx, fty, ftz, fn, fe, kn

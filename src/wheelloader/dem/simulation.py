@@ -1074,28 +1074,6 @@ class Simulation:
         )
         return meshes, slots, scratch
 
-    def _pose_key(self, dt: float) -> tuple[Any, ...]:
-        return (dt, self._t_ref, self._step_ref, tuple((m, m.motion, m.reference_point.tobytes())
-                                                        for m in self.meshes))
-
-    def _pose_window_steps(self, nsteps: int, dt: float) -> int:
-        """Steps the next compiled call may run: at most to the end of the tabulated pose window."""
-        if not self.meshes:
-            return nsteps
-        win = self._pose_window
-        if win is not None and win.holds(self._pose_key(dt), self.step_count):
-            return min(nsteps, win.end - self.step_count)
-        return min(nsteps, MESH_WINDOW_STEPS)
-
-    def _mesh_poses(self, nsteps: int, dt: float) -> PoseWindow:
-        """The pose window holding the next ``nsteps`` steps (tabulated anew only when the last
-        one does not; an early return of the compiled loop reuses it)."""
-        key = self._pose_key(dt)
-        if self._pose_window is None or not self._pose_window.holds(key, self.step_count, nsteps):
-            times = self._t_ref + (self.step_count + 1 + np.arange(nsteps) - self._step_ref) * dt
-            self._pose_window = tabulate_poses(self.meshes, key, self.step_count, times)
-        return self._pose_window
-
     @property
     def walls(self) -> list[Any]:
         """Planes then meshes, in the order of the force sensors."""
@@ -1223,6 +1201,28 @@ class Simulation:
             k = max(1, int(math.ceil((nxt - self.time) / dt - 1e-9)))
             best = k if best == 0 else min(best, k)
         return best
+
+    def _pose_key(self, dt: float) -> tuple[Any, ...]:
+        return (dt, self._t_ref, self._step_ref, tuple((m, m.motion, m.reference_point.tobytes())
+                                                        for m in self.meshes))
+
+    def _pose_window_steps(self, nsteps: int, dt: float) -> int:
+        """Steps the next compiled call may run: at most to the end of the tabulated pose window."""
+        if not self.meshes:
+            return nsteps
+        win = self._pose_window
+        if win is not None and win.holds(self._pose_key(dt), self.step_count):
+            return min(nsteps, win.end - self.step_count)
+        return min(nsteps, MESH_WINDOW_STEPS)
+
+    def _mesh_poses(self, nsteps: int, dt: float) -> PoseWindow:
+        """The pose window holding the next ``nsteps`` steps (tabulated anew only when the last
+        one does not; an early return of the compiled loop reuses it)."""
+        key = self._pose_key(dt)
+        if self._pose_window is None or not self._pose_window.holds(key, self.step_count, nsteps):
+            times = self._t_ref + (self.step_count + 1 + np.arange(nsteps) - self._step_ref) * dt
+            self._pose_window = tabulate_poses(self.meshes, key, self.step_count, times)
+        return self._pose_window
 
     def _run_kernel(self, nsteps: int, dt: float) -> int:
         """Calls of the compiled loop, one per mesh pose window, until ``nsteps`` steps are done
