@@ -104,9 +104,15 @@ def warm_up(threads: int | None) -> float:
 
 def timed_steps(sim: Any, steps: int) -> float:
     """Wall seconds for ``steps`` steps."""
-    t0 = time.perf_counter()
+    return timed_steps_cpu(sim, steps)[0]
+
+
+def timed_steps_cpu(sim: Any, steps: int) -> tuple[float, float]:
+    """Wall and process CPU seconds for ``steps`` steps (on a machine shared with other jobs
+    the CPU time of a 1-thread run scatters less than the wall time)."""
+    c0, t0 = time.process_time(), time.perf_counter()
     sim.step(steps)
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, time.process_time() - c0
 
 
 def log(msg: str) -> None:
@@ -146,10 +152,12 @@ def run(steps: int = 20000, settle_steps: int = 100000, threads: int | None = No
         out["n_spheres"] = pos.shape[0]
         done = 0
         if stretch in ("A", "both"):
-            wall = timed_steps(sim, steps)
+            wall, cpu = timed_steps_cpu(sim, steps)
             done = steps
             out["fall_wall_s"] = wall
+            out["fall_cpu_s"] = cpu
             out["fall_particle_steps_per_s"] = pos.shape[0] * steps / wall
+            out["fall_particle_steps_per_cpu_s"] = pos.shape[0] * steps / cpu
             log(f"A (fall): {steps} steps in {wall:.2f} s -> "
                 f"{out['fall_particle_steps_per_s']:.3g} particle-steps/s")
         if stretch in ("B", "both") or metrics or save_settled is not None:
@@ -175,9 +183,11 @@ def run(steps: int = 20000, settle_steps: int = 100000, threads: int | None = No
         out["bed"] = bed_metrics(sim.spheres.positions, sim.spheres.radii)
         out["bed"]["engine_contact_statistics"] = sim.contact_statistics()
     if stretch in ("B", "both"):
-        wall = timed_steps(sim, steps)
+        wall, cpu = timed_steps_cpu(sim, steps)
         out["bed_wall_s"] = wall
+        out["bed_cpu_s"] = cpu
         out["bed_particle_steps_per_s"] = out["n_spheres"] * steps / wall
+        out["bed_particle_steps_per_cpu_s"] = out["n_spheres"] * steps / cpu
         log(f"B (bed):  {steps} steps in {wall:.2f} s -> "
             f"{out['bed_particle_steps_per_s']:.3g} particle-steps/s")
     stats = sim.contact_statistics()
