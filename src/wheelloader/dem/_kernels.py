@@ -1,4 +1,9 @@
-"""Compiled time-step kernels of the DEM engine (numba).
+"""Compiled time loop of the DEM engine (numba): pair and plane forces and :func:`run_chunk`.
+
+The loop takes the containers of :mod:`wheelloader.dem.state` whole. Its pieces live in
+sibling modules that do not import this one: the neighbour list in ``_neighbour_kernels``,
+the integration in ``_integrate_kernels``, the mesh contacts in ``_mesh_kernels`` and the
+shared wall contact in ``_contact_kernels``.
 
 Layout (all arrays contiguous, internal order = spatially sorted order):
 
@@ -29,6 +34,25 @@ import numpy as np
 from numba import njit, prange
 
 from ._cache import invalidate_stale_kernel_cache
+from ._contact_kernels import ROLLING_INERTIA_FACTOR, _other_rolling_wall
+from ._integrate_kernels import (
+    ERR_MOVED_TOO_FAR,
+    ERR_NONFINITE,
+    _first_error,
+    _half_kick,
+    check_sphere_moves,
+    count_outside,
+    kick_drift_bodies,
+    kick_drift_spheres,
+    kick_spheres,
+    max_displacement2,
+    reduce_bodies,
+    update_clump_spheres,
+    wrap_and_check,
+    wrap_bodies,
+)
+from ._mesh_kernels import max_corner_move2, mesh_forces, pose_triangles
+from ._neighbour_kernels import CONTACT_COST, _min_image, build_neighbour_list, chunk_bounds
 from .contact import (
     ROLL_CDT,
     ROLL_EDEM_STANDARD,
@@ -38,8 +62,25 @@ from .contact import (
     rolling_torque_constant,
     rolling_torque_epsd,
 )
+from .mesh import mesh_candidates
+from .state import ChunkResult, Domain, NeighbourList, PairFactors, PairScratch
 
 invalidate_stale_kernel_cache()
+
+# re-exported: the names callers use from this module
+__all__ = [
+    "CONTACT_COST",
+    "ERR_MOVED_TOO_FAR",
+    "ERR_NONFINITE",
+    "build_neighbour_list",
+    "chunk_bounds",
+    "finish_forces",
+    "pair_forces",
+    "pair_scratch",
+    "pair_tables",
+    "plane_near_flags",
+    "run_chunk",
+]
 
 # flags array (int64) entries, persistent between calls and saved in checkpoints
 F_FORCE_REBUILD = 0
@@ -53,479 +94,10 @@ F_MESH_REBUILD = 7
 F_MESH_POSED = 8
 N_FLAGS = 9
 
-# extra weight of a pair in contact over a listed pair out of contact when the pair loop's
-# rows are split between threads. Timed alone a contact costs ~7x a listed pair, but on the
-# settle case (2 threads) weight 2 ran best: fall +12-19 %, settled bed -3 % (weight 6: fall
-# +10 %, bed -8 %), as the rest of a step is split by sphere count
-CONTACT_COST = 2
-
 STATUS_DONE = 0
 STATUS_ERROR = 1
 STATUS_HOUSEKEEPING = 2
 
-ERR_NONFINITE = 1
-ERR_MOVED_TOO_FAR = 2
-
-
-# ----------------------------------------------------------------------------- small helpers
-@njit(inline="always", cache=True)
-def _min_image(d, per, length, inv_length):
-    if per:
-        d -= length * math.floor(d * inv_length + 0.5)
-    return d
-
-
-@njit(inline="always", cache=True)
-def _cell_coord(x, lo, inv_cs, nc, per, length):
-    u = x - lo
-    if per:
-        u -= length * math.floor(u / length)
-    c = int(math.floor(u * inv_cs))
-    if c < 0:
-        c = 0
-    if c >= nc:
-        c = nc - 1
-    return c
-
-
-@njit(inline="always", cache=True)
-def quat_to_matrix(q0, q1, q2, q3):
-    """Rotation matrix entries (row-major) of the unit quaternion (w, x, y, z)."""
-    return (
-        1.0 - 2.0 * (q2 * q2 + q3 * q3),
-        2.0 * (q1 * q2 - q0 * q3),
-        2.0 * (q1 * q3 + q0 * q2),
-        2.0 * (q1 * q2 + q0 * q3),
-        1.0 - 2.0 * (q1 * q1 + q3 * q3),
-        2.0 * (q2 * q3 - q0 * q1),
-        2.0 * (q1 * q3 - q0 * q2),
-        2.0 * (q2 * q3 + q0 * q1),
-        1.0 - 2.0 * (q1 * q1 + q2 * q2),
-    )
-
-
-@njit(inline="always", cache=True)
-def _omega_from_L(q0, q1, q2, q3, invI, Lx, Ly, Lz):
-    """World angular velocity w = R diag(1/I) R^T L [rad/s] of a body with orientation q."""
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = quat_to_matrix(q0, q1, q2, q3)
-    bx = (r00 * Lx + r10 * Ly + r20 * Lz) * invI[0]
-    by = (r01 * Lx + r11 * Ly + r21 * Lz) * invI[1]
-    bz = (r02 * Lx + r12 * Ly + r22 * Lz) * invI[2]
-    return (r00 * bx + r01 * by + r02 * bz, r10 * bx + r11 * by + r12 * bz, r20 * bx + r21 * by + r22 * bz)
-
-
-@njit(inline="always", cache=True)
-def _rotate_quat(q0, q1, q2, q3, wx, wy, wz, h):
-    """exp(h w) * q: rotate the orientation q by the angle h|w| about w (world frame)."""
-    wm = math.sqrt(wx * wx + wy * wy + wz * wz)
-    ang = 0.5 * h * wm
-    if wm > 0.0:
-        s = math.sin(ang) / wm
-    else:
-        s = 0.5 * h
-    c = math.cos(ang)
-    px = s * wx
-    py = s * wy
-    pz = s * wz
-    r0 = c * q0 - px * q1 - py * q2 - pz * q3
-    r1 = c * q1 + px * q0 + py * q3 - pz * q2
-    r2 = c * q2 - px * q3 + py * q0 + pz * q1
-    r3 = c * q3 + px * q2 - py * q1 + pz * q0
-    nrm = 1.0 / math.sqrt(r0 * r0 + r1 * r1 + r2 * r2 + r3 * r3)
-    return r0 * nrm, r1 * nrm, r2 * nrm, r3 * nrm
-
-
-@njit(cache=True)
-def chunk_bounds(n, T, out):
-    """Split range(n) into T contiguous chunks: out (T+1,)."""
-    for t in range(T + 1):
-        out[t] = (n * t) // T
-
-
-# ----------------------------------------------------------------------------- neighbour list
-@njit(cache=True)
-def _grid(lo, hi, cs_min, n):
-    nc = np.empty(3, dtype=np.int64)
-    cs = cs_min
-    while True:
-        total = 1
-        for a in range(3):
-            k = int(math.floor((hi[a] - lo[a]) / cs))
-            if k < 1:
-                k = 1
-            nc[a] = k
-            total *= k
-        if total <= 8 * n + 4096:
-            break
-        cs *= 1.26
-    inv = np.empty(3)
-    for a in range(3):
-        inv[a] = nc[a] / (hi[a] - lo[a])
-    return nc, inv
-
-
-@njit(parallel=True, cache=True)
-def _bin_spheres(pos, lo, inv_cs, nc, periodic, length, cell_of, T):
-    n = pos.shape[0]
-    for t in prange(T):
-        for i in range((n * t) // T, (n * (t + 1)) // T):
-            cx = _cell_coord(pos[i, 0], lo[0], inv_cs[0], nc[0], periodic[0], length[0])
-            cy = _cell_coord(pos[i, 1], lo[1], inv_cs[1], nc[1], periodic[1], length[1])
-            cz = _cell_coord(pos[i, 2], lo[2], inv_cs[2], nc[2], periodic[2], length[2])
-            cell_of[i] = (cz * nc[1] + cy) * nc[0] + cx
-
-
-@njit(cache=True)
-def _neighbour_range(c, nc, per):
-    """First, count of neighbour cell coordinates along one axis (wrapped if periodic)."""
-    if per:
-        return c - 1, 3
-    a = c - 1 if c > 0 else 0
-    b = c + 1 if c + 1 < nc else nc - 1
-    return a, b - a + 1
-
-
-@njit(inline="always", cache=True)
-def _wrap_cell(c, nc):
-    """Cell coordinate c in -1 .. nc wrapped into 0 .. nc-1 (periodic axes)."""
-    if c < 0:
-        return c + nc
-    if c >= nc:
-        return c - nc
-    return c
-
-
-@njit(parallel=True, cache=True)
-def _scan_pairs(
-    once,
-    pos,
-    rad,
-    uid,
-    body,
-    cell_of,
-    cell_start,
-    cell_items,
-    nc,
-    periodic,
-    length,
-    inv_length,
-    skin,
-    counts,
-    touch,
-    off,
-    out_j,
-    used,
-    T,
-):
-    """Find the half-list partners of every sphere: row i gets ``counts[i]`` of them, sorted by uid.
-
-    ``once``: a single pass; thread t writes its rows one after another into ``out_j[t]``
-    (T, cap) and the entries used into ``used[t]`` (more than cap: it overflowed, and the
-    caller runs the other mode). Otherwise ``out_j`` (1, total) is the final list, row i at
-    ``off[i]`` (``counts`` from a pass ``once``). ``touch[i]``: how many of row i's partners
-    overlap sphere i now (contacts cost the pair loop several times a listed pair).
-    """
-    n = pos.shape[0]
-    px = periodic[0]
-    py = periodic[1]
-    pz = periodic[2]
-    lx = length[0]
-    ly = length[1]
-    lz = length[2]
-    ilx = inv_length[0]
-    ily = inv_length[1]
-    ilz = inv_length[2]
-    cap = out_j.shape[1]
-    for t in prange(T):
-        w = 0
-        for i in range((n * t) // T, (n * (t + 1)) // T):
-            ci = cell_of[i]
-            cx = ci % nc[0]
-            cy = (ci // nc[0]) % nc[1]
-            cz = ci // (nc[0] * nc[1])
-            xi = pos[i, 0]
-            yi = pos[i, 1]
-            zi = pos[i, 2]
-            ri = rad[i] + skin
-            ui = uid[i]
-            bi = body[i]
-            r_touch = rad[i]
-            cnt = 0
-            ntouch = 0
-            if once:
-                orow = np.int64(t)
-                k0 = w
-                k_end = cap
-            else:
-                orow = 0
-                k0 = off[i]
-                k_end = off[i + 1]
-            az, nz_ = _neighbour_range(cz, nc[2], periodic[2])
-            ay, ny_ = _neighbour_range(cy, nc[1], periodic[1])
-            ax, nx_ = _neighbour_range(cx, nc[0], periodic[0])
-            # neighbour cells wrapped by compare-and-add (an integer modulo per cell was most
-            # of the scan's time); the x-neighbours of a row of cells are consecutive cells, so
-            # their items form one range (two where a periodic x axis wraps)
-            x_lo = ax
-            x_hi = ax + nx_ - 1
-            split = x_lo < 0 or x_hi >= nc[0]
-            for dz in range(nz_):
-                z = _wrap_cell(az + dz, nc[2])
-                for dy in range(ny_):
-                    y = _wrap_cell(ay + dy, nc[1])
-                    row = (z * nc[1] + y) * nc[0]
-                    for part in range(2 if split else 1):
-                        if not split:
-                            k_a = cell_start[row + x_lo]
-                            k_b = cell_start[row + x_hi + 1]
-                        elif part == 0:
-                            # the cells inside the axis
-                            k_a = cell_start[row + max(x_lo, 0)]
-                            k_b = cell_start[row + min(x_hi, nc[0] - 1) + 1]
-                        elif x_lo < 0:
-                            k_a = cell_start[row + nc[0] - 1]
-                            k_b = cell_start[row + nc[0]]
-                        else:
-                            k_a = cell_start[row]
-                            k_b = cell_start[row + 1]
-                        for kk in range(k_a, k_b):
-                            # unsigned indices (no negative-index wraparound) and no branch on
-                            # the pair tests, which are unpredictable
-                            j = np.uint64(cell_items[np.uint64(kk)])
-                            ddx = _min_image(xi - pos[j, 0], px, lx, ilx)
-                            ddy = _min_image(yi - pos[j, 1], py, ly, ily)
-                            ddz = _min_image(zi - pos[j, 2], pz, lz, ilz)
-                            rj = rad[j]
-                            cut = ri + rj
-                            dd = ddx * ddx + ddy * ddy + ddz * ddz
-                            uj = uid[j]
-                            listed = (uj > ui) & (body[j] != bi) & (dd < cut * cut)
-                            # a slot past the row's end (fill) or the buffer's (once) is
-                            # never needed: the row has exactly its partners' slots, or the
-                            # buffer overflowed and the caller fills the list again
-                            if k0 + cnt < k_end:
-                                out_j[orow, k0 + cnt] = j
-                            r_t = r_touch + rj
-                            ntouch += listed & (dd < r_t * r_t)
-                            cnt += listed
-            counts[i] = cnt
-            touch[i] = ntouch
-            if k0 + cnt <= k_end:
-                # insertion sort of the row by partner uid (rows are short)
-                for p in range(k0 + 1, k0 + cnt):
-                    kj = out_j[orow, p]
-                    ku = uid[kj]
-                    q = p - 1
-                    while q >= k0 and uid[out_j[orow, q]] > ku:
-                        out_j[orow, q + 1] = out_j[orow, q]
-                        q -= 1
-                    out_j[orow, q + 1] = kj
-            w += cnt
-        used[t] = w
-
-
-@njit(parallel=True, cache=True)
-def _copy_rows(tmp_j, used, off, nb_j, nb_uid, uid, n, T):
-    """Copy each thread's rows (written one after another by :func:`_scan_pairs` ``once``) into the list."""
-    for t in prange(T):
-        base = off[(n * t) // T]
-        for q in range(used[t]):
-            j = tmp_j[t, q]
-            nb_j[base + q] = j
-            nb_uid[base + q] = uid[j]
-
-
-@njit(parallel=True, cache=True)
-def _list_uids(nb_j, nb_uid, uid, total, T):
-    """Partner uids of the first ``total`` list slots."""
-    for t in prange(T):
-        for k in range((total * t) // T, (total * (t + 1)) // T):
-            nb_uid[k] = uid[nb_j[k]]
-
-
-@njit(parallel=True, cache=True)
-def _merge_history(uid, off, nb_uid, ht, hr, row_of_uid, old_off, old_uid, old_ht, old_hr, use_hr, T):
-    """Copy each surviving pair's history from the old list into the new one (both rows sorted)."""
-    n = uid.shape[0]
-    for t in prange(T):
-        for i in range((n * t) // T, (n * (t + 1)) // T):
-            o = row_of_uid[uid[i]]
-            p = 0
-            pe = 0
-            if o >= 0:
-                p = old_off[o]
-                pe = old_off[o + 1]
-            for k in range(off[i], off[i + 1]):
-                u = nb_uid[k]
-                while p < pe and old_uid[p] < u:
-                    p += 1
-                if p < pe and old_uid[p] == u:
-                    ht[k, 0] = old_ht[p, 0]
-                    ht[k, 1] = old_ht[p, 1]
-                    ht[k, 2] = old_ht[p, 2]
-                    if use_hr:
-                        hr[k, 0] = old_hr[p, 0]
-                        hr[k, 1] = old_hr[p, 1]
-                        hr[k, 2] = old_hr[p, 2]
-                else:
-                    ht[k, 0] = 0.0
-                    ht[k, 1] = 0.0
-                    ht[k, 2] = 0.0
-                    if use_hr:
-                        hr[k, 0] = 0.0
-                        hr[k, 1] = 0.0
-                        hr[k, 2] = 0.0
-
-
-@njit(cache=True)
-def build_neighbour_list(
-    pos,
-    rad,
-    uid,
-    body,
-    lo,
-    hi,
-    periodic,
-    skin,
-    T,
-    off,
-    nb_j,
-    nb_uid,
-    nb_ht,
-    nb_hr,
-    row_uid,
-    old_off,
-    old_j,
-    old_uid,
-    old_ht,
-    old_hr,
-    old_row_uid,
-    row_of_uid,
-    use_hr,
-    bounds,
-):
-    """Rebuild the half Verlet list into the spare buffers, merging history from the current list.
-
-    The "current" list is ``old_*``; the new list is written into ``off, nb_*, row_uid``
-    (grown if too small). Returns the new list arrays (possibly reallocated).
-    ``bounds`` (T+1,) receives row chunk limits with balanced pair counts.
-    """
-    n = pos.shape[0]
-    length = hi - lo
-    inv_length = 1.0 / length
-    rmax = 0.0
-    for i in range(n):
-        if rad[i] > rmax:
-            rmax = rad[i]
-    nc, inv_cs = _grid(lo, hi, 2.0 * rmax + skin, n)
-    ncell = nc[0] * nc[1] * nc[2]
-    cell_of = np.empty(n, dtype=np.int64)
-    _bin_spheres(pos, lo, inv_cs, nc, periodic, length, cell_of, T)
-    cell_start = np.zeros(ncell + 1, dtype=np.int64)
-    for i in range(n):
-        cell_start[cell_of[i] + 1] += 1
-    for c in range(ncell):
-        cell_start[c + 1] += cell_start[c]
-    fillp = cell_start[:-1].copy()
-    cell_items = np.empty(n, dtype=np.int64)
-    for i in range(n):
-        c = cell_of[i]
-        cell_items[fillp[c]] = i
-        fillp[c] += 1
-    counts = np.empty(n, dtype=np.int64)
-    touch = np.empty(n, dtype=np.int64)
-    used = np.empty(T, dtype=np.int64)
-    # one pass into per-thread buffers sized from the last list (+50 %); if one overflows
-    # (the first build, or a sudden compaction) a second pass fills the list at known offsets
-    cap = (3 * old_off[old_off.shape[0] - 1]) // (2 * T) + 1024 if old_off.shape[0] > 0 else 1024
-    tmp_j = np.empty((T, cap), dtype=np.int32)
-    _scan_pairs(
-        True,
-        pos,
-        rad,
-        uid,
-        body,
-        cell_of,
-        cell_start,
-        cell_items,
-        nc,
-        periodic,
-        length,
-        inv_length,
-        skin,
-        counts,
-        touch,
-        off,
-        tmp_j,
-        used,
-        T,
-    )
-    if off.shape[0] != n + 1:
-        off = np.empty(n + 1, dtype=np.int64)
-        row_uid = np.empty(n, dtype=np.int64)
-    off[0] = 0
-    for i in range(n):
-        off[i + 1] = off[i] + counts[i]
-    total = off[n]
-    if total > nb_j.shape[0]:
-        cap_list = int(total * 1.3) + 64
-        nb_j = np.empty(cap_list, dtype=np.int32)
-        nb_uid = np.empty(cap_list, dtype=np.int64)
-        nb_ht = np.empty((cap_list, 3))
-        if use_hr:
-            nb_hr = np.empty((cap_list, 3))
-    overflow = False
-    for t in range(T):
-        if used[t] > cap:
-            overflow = True
-    if overflow:
-        _scan_pairs(
-            False,
-            pos,
-            rad,
-            uid,
-            body,
-            cell_of,
-            cell_start,
-            cell_items,
-            nc,
-            periodic,
-            length,
-            inv_length,
-            skin,
-            counts,
-            touch,
-            off,
-            nb_j.reshape((1, nb_j.shape[0])),
-            used,
-            T,
-        )
-        _list_uids(nb_j, nb_uid, uid, total, T)
-    else:
-        _copy_rows(tmp_j, used, off, nb_j, nb_uid, uid, n, T)
-    # map uid -> row of the old list, then merge
-    for o in range(old_row_uid.shape[0]):
-        row_of_uid[old_row_uid[o]] = o
-    _merge_history(uid, off, nb_uid, nb_ht, nb_hr, row_of_uid, old_off, old_uid, old_ht, old_hr, use_hr, T)
-    for o in range(old_row_uid.shape[0]):
-        row_of_uid[old_row_uid[o]] = -1
-    for i in range(n):
-        row_uid[i] = uid[i]
-    # balance the pair loop: thread t gets rows of about 1/T of the estimated cost, a listed
-    # pair counting 1 and a pair in contact CONTACT_COST more (a falling column has its
-    # contacts in the impact zone only, so equal pair counts would leave one thread waiting)
-    weight = total + CONTACT_COST * np.sum(touch)
-    bounds[0] = 0
-    r = 0
-    acc = 0
-    for t in range(1, T):
-        target = (weight * t) // T
-        while r < n and acc < target:
-            acc += off[r + 1] - off[r] + CONTACT_COST * touch[r]
-            r += 1
-        bounds[t] = r
-    bounds[T] = n
-    return off, nb_j, nb_uid, nb_ht, nb_hr, row_uid
 
 
 # ----------------------------------------------------------------------------- forces
@@ -557,7 +129,7 @@ def pair_scratch(T):
     touched = np.empty((T, 2), dtype=np.int64)
     touched[:, 0] = 0
     touched[:, 1] = np.iinfo(np.int64).max
-    return (
+    return PairScratch(
         np.zeros((T, PAIR_IN * PAIR_BLOCK)),
         np.zeros((T, PAIR_OUT * PAIR_BLOCK)),
         np.zeros((T, 4 * PAIR_BLOCK), dtype=np.uint64),
@@ -567,11 +139,12 @@ def pair_scratch(T):
 
 @njit(cache=True)
 def pair_tables(t_estar, t_gstar, t_beta, t_mur, t_model):
-    """Per-material-pair factors of :func:`pair_forces`: c_n, ratio_t, CDT mu_r, other rolling."""
+    """Per-material-pair factors of :func:`pair_forces` (a :class:`~wheelloader.dem.state.PairFactors`):
+    damping c_n, tangential ratio, CDT mu_r, the pairs with another rolling model."""
     c_n, ratio_t = damping_prefactors(t_beta, t_estar, t_gstar)
     mu_cdt = np.where(t_model == ROLL_CDT, t_mur, 0.0)
     other = (t_model != ROLL_CDT) & (t_mur > 0.0)
-    return np.ascontiguousarray(c_n), np.ascontiguousarray(ratio_t), mu_cdt, other, other.any()
+    return PairFactors(np.ascontiguousarray(c_n), np.ascontiguousarray(ratio_t), mu_cdt, other, other.any())
 
 
 @njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
@@ -781,57 +354,32 @@ def _other_rolling(X, Y, c, i, j, k, hr, model, mu_r, eta_r, dt):
     jj = mej * rj * rj
     rx, ry, rz = rolling_torque_epsd(
         hr[k], nx, ny, nz, wrx, wry, wrz, Y[_col(c, 14)], Y[_col(c, 13)], ri * rj / (ri + rj), mu_r,
-        eta_r, 1.4 * ii * jj / (ii + jj), dt,
+        eta_r, ROLLING_INERTIA_FACTOR * ii * jj / (ii + jj), dt,
     )
     return rx, ry, rz, -rx, -ry, -rz
 
 
 @njit(parallel=True, cache=True)
-def pair_forces(
-    pos,
-    vel,
-    omg,
-    rad,
-    mat,
-    meff,
-    ieff,
-    off,
-    nb_j,
-    ht,
-    hr,
-    periodic,
-    length,
-    inv_length,
-    t_estar,
-    t_gstar,
-    t_mus,
-    t_mur,
-    t_etar,
-    t_model,
-    t_cn,
-    t_gt,
-    t_mucdt,
-    t_other,
-    any_other,
-    dt,
-    fbuf,
-    tbuf,
-    bounds,
-    T,
-    xs,
-    ys,
-    idx,
-    touched,
-):
+def pair_forces(sph, nl, dom, tab, fac, dt, work, T, scr):
     """Sphere-sphere Hertz-Mindlin contacts over the half list into per-thread buffers.
 
+    Containers of :mod:`wheelloader.dem.state`: ``sph`` Spheres, ``nl`` the NeighbourList in
+    use, ``dom`` Domain, ``tab`` PairTables, ``fac`` the PairFactors of :func:`pair_tables`,
+    ``work`` Work, ``scr`` the PairScratch of :func:`pair_scratch`; ``dt`` [s], ``T`` chunks.
     Buffers ``fbuf``/``tbuf`` (T, n, 3) must be zero on entry (``finish_forces`` zeroes them).
-    A pair that is no longer overlapping has its history reset. ``t_cn``... ``any_other``
-    come from :func:`pair_tables`, ``xs, ys, idx`` from :func:`pair_scratch`. Thread t
+    A pair that is no longer overlapping has its history reset. Thread t
     walks rows ``bounds[t]`` .. ``bounds[t+1]`` in blocks (see PAIR_BLOCK) and records in
     ``touched[t]`` the lowest and highest sphere index its buffer received (spatially sorted
     spheres keep that range near the thread's rows), so ``finish_forces`` reads only there.
     """
+    pos, vel, omg, rad, mat, meff, ieff = sph.pos, sph.vel, sph.omg, sph.rad, sph.mat, sph.meff, sph.ieff
+    off, nb_j, ht, hr = nl.off, nl.j, nl.ht, nl.hr
+    periodic, length, inv_length = dom.periodic, dom.length, dom.inv_length
+    t_estar, t_gstar, t_mus = tab.e_star, tab.g_star, tab.mu_s
+    t_mur, t_etar, t_model = tab.mu_r, tab.eta_r, tab.model
+    t_cn, t_gt, t_mucdt, t_other, any_other = fac
+    fbuf, tbuf, bounds = work.fbuf, work.tbuf, work.bounds
+    xs, ys, idx, touched = scr
     for t in prange(T):
         fb = fbuf[t]
         tb = tbuf[t]
@@ -897,94 +445,6 @@ def pair_forces(
         touched[t, 1] = np.int64(hi)
 
 
-@njit(cache=True)
-def wall_contact(
-    ht3,
-    hr3,
-    ha,
-    hb,
-    px,
-    py,
-    pz,
-    nx,
-    ny,
-    nz,
-    overlap,
-    ri,
-    vix,
-    viy,
-    viz,
-    wix,
-    wiy,
-    wiz,
-    wvx,
-    wvy,
-    wvz,
-    wwx,
-    wwy,
-    wwz,
-    m_i,
-    i_i,
-    e_star,
-    g_star,
-    c_n,
-    ratio_t,
-    mu_s,
-    mu_r,
-    eta_r,
-    model,
-    dt,
-):
-    """Force and torque on a sphere touching a wall (R* = R_i, m* = m_i).
-
-    The contact's tangential history is ``ht3[ha, hb]`` (3,) [m] and its epsd rolling torque
-    ``hr3[ha, hb]`` [N m], both updated in place (indices, not views: a view per contact
-    costs reference counting in the plane loop).
-
-    ``(px, py, pz)`` is the sphere centre, ``n`` the unit normal from the wall contact
-    point to the centre, ``wv``/``ww`` the wall's velocity at the contact point and its
-    angular velocity. The contact point is the middle of the overlap, ``a = R_i - d/2``
-    from the centre, as for two spheres and as LIGGGHTS 3.8 takes it for walls; ``a`` is
-    the lever of the tangential force and of the EDEM-standard rolling torque (CDT takes R*).
-    ``c_n``, ``ratio_t``: damping factors of the material pair (:func:`pair_tables`).
-    Returns (fx, fy, fz, tx, ty, tz) on the sphere [N, N m].
-    """
-    a = ri - 0.5 * overlap
-    wx = a * wix
-    wy = a * wiy
-    wz = a * wiz
-    vrx = vix - wvx - (wy * nz - wz * ny)
-    vry = viy - wvy - (wz * nx - wx * nz)
-    vrz = viz - wvz - (wx * ny - wy * nx)
-    fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz = hertz_mindlin_law(
-        nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, ri, m_i, c_n, ratio_t, mu_s,
-        ht3[ha, hb, 0], ht3[ha, hb, 1], ht3[ha, hb, 2], dt,
-    )
-    ht3[ha, hb, 0] = hx
-    ht3[ha, hb, 1] = hy
-    ht3[ha, hb, 2] = hz
-    cx = ny * ftz - nz * fty
-    cy = nz * ftx - nx * ftz
-    cz = nx * fty - ny * ftx
-    tx = -a * cx
-    ty = -a * cy
-    tz = -a * cz
-    if mu_r > 0.0:
-        if model == ROLL_CDT:
-            rx, ry, rz = rolling_torque_cdt(
-                wix - wwx, wiy - wwy, wiz - wwz, nx, ny, nz, mu_r * fe * ri, i_i, 1.0, dt
-            )
-        else:
-            rx, ry, rz = _other_rolling_wall(
-                hr3, ha, hb, nx, ny, nz, overlap, ri, wix, wiy, wiz, wix - wwx, wiy - wwy, wiz - wwz,
-                m_i, i_i, fn, fe, kn, model, mu_r, eta_r, dt,
-            )
-        tx += rx
-        ty += ry
-        tz += rz
-    return fx, fy, fz, tx, ty, tz
-
-
 @njit(fastmath=_FASTMATH, error_model="numpy", cache=True)
 def _plane_block(X, Y, nw, dt):
     """Hertz-Mindlin force and CDT torque of ``nw`` gathered sphere-plane contacts (vectorised).
@@ -1037,52 +497,13 @@ def _plane_block(X, Y, nw, dt):
 
 
 @njit(parallel=True, cache=True)
-def finish_forces(
-    pos,
-    vel,
-    omg,
-    rad,
-    mat,
-    meff,
-    ieff,
-    fbuf,
-    tbuf,
-    s_force,
-    s_torque,
-    p_point,
-    p_normal,
-    p_mat,
-    p_ref,
-    p_ht,
-    p_hr,
-    use_p_hr,
-    p_flag,
-    p_near,
-    t_estar,
-    t_gstar,
-    t_cn,
-    t_gt,
-    t_mus,
-    t_mur,
-    t_etar,
-    t_model,
-    t_mucdt,
-    t_other,
-    any_other,
-    dt,
-    wall_part,
-    T,
-    kick,
-    invm,
-    invI,
-    gravity,
-    err,
-    xs,
-    ys,
-    idx,
-    touched,
-):
+def finish_forces(sph, work, planes, p_near, use_p_hr, tab, fac, dt, wall_part, T, kick, gravity, err, scr):
     """Reduce the thread buffers (zeroing them) and add the plane contacts.
+
+    Containers of :mod:`wheelloader.dem.state`: ``sph`` Spheres (forces written), ``work``
+    Work (force buffers), ``planes`` Planes, ``tab`` PairTables, ``fac`` PairFactors,
+    ``scr`` PairScratch; ``p_near`` (n,) plane bits, ``use_p_hr`` epsd history kept, ``dt`` [s],
+    ``gravity`` (3,) [m/s^2].
 
     Only the planes flagged in ``p_near[i]`` (within reach at the last neighbour build, see
     :func:`plane_near_flags`) or in ``p_flag[i]`` (touching at the last step) are tested.
@@ -1095,6 +516,14 @@ def finish_forces(
     (plain spheres, no meshes) the second half kick is fused in, saving a pass; a
     non-finite velocity is flagged in ``err`` (T, 2).
     """
+    pos, vel, omg, rad, mat, meff, ieff = sph.pos, sph.vel, sph.omg, sph.rad, sph.mat, sph.meff, sph.ieff
+    s_force, s_torque, invm, invI = sph.force, sph.torque, sph.invm, sph.invI
+    fbuf, tbuf = work.fbuf, work.tbuf
+    p_point, p_normal, p_mat, p_ref, p_ht, p_hr, p_flag = planes
+    t_estar, t_gstar, t_mus = tab.e_star, tab.g_star, tab.mu_s
+    t_mur, t_etar, t_model = tab.mu_r, tab.eta_r, tab.model
+    t_cn, t_gt, t_mucdt, t_other, any_other = fac
+    xs, ys, idx, touched = scr
     half_dt = 0.5 * dt
     n = pos.shape[0]
     P = p_point.shape[0]
@@ -1254,26 +683,6 @@ def finish_forces(
             b0 = b1
 
 
-@njit(cache=True)
-def _other_rolling_wall(
-    hr3, ha, hb, nx, ny, nz, overlap, ri, wx, wy, wz, wrx, wry, wrz, m_i, i_i, fn, fe, kn, model, mu_r,
-    eta_r, dt,
-):
-    """EDEM-standard or epsd rolling torque of a sphere on a wall [N m].
-
-    ``w`` is the sphere's own spin (EDEM standard), ``wr`` its spin relative to the wall
-    (epsd, whose spring torque ``hr3[ha, hb]`` is updated in place); ``fn``, ``fe`` [N] and
-    ``kn`` [N/m] come from the Hertz-Mindlin law of the contact.
-    """
-    if model == ROLL_EDEM_STANDARD:
-        return rolling_torque_constant(wx, wy, wz, mu_r * abs(fn) * (ri - 0.5 * overlap), i_i, dt)
-    wn = wrx * nx + wry * ny + wrz * nz
-    return rolling_torque_epsd(
-        hr3[ha, hb], nx, ny, nz, wrx - wn * nx, wry - wn * ny, wrz - wn * nz, kn, fe, ri, mu_r, eta_r,
-        1.4 * m_i * ri * ri, dt,
-    )
-
-
 @njit(parallel=True, cache=True)
 def plane_near_flags(pos, rad, p_point, p_normal, reach, out, T):
     """Bit p of ``out[i]`` set when sphere i is within its radius + ``reach`` [m] of plane p.
@@ -1298,391 +707,33 @@ def plane_near_flags(pos, rad, p_point, p_normal, reach, out, T):
             out[i] = bits
 
 
-# ----------------------------------------------------------------------------- integration
-@njit(parallel=True, cache=True)
-def kick_drift_spheres(pos, vel, omg, rad, invm, invI, s_force, s_torque, gravity, dt, err, ref, md, T):
-    """Half kick with the last forces, then a full drift; flags non-finite or > radius moves.
-
-    ``err`` (T, 2): sphere index and kind of the first offending sphere per chunk (-1 if none).
-    ``md`` (T,) receives each chunk's largest squared displacement from ``ref`` (the
-    positions at the last neighbour build) [m^2], so no separate pass is needed.
-    """
-    n = pos.shape[0]
-    h = 0.5 * dt
-    for t in prange(T):
-        err[t, 0] = -1
-        err[t, 1] = 0
-        m2 = 0.0
-        for i0 in range((n * t) // T, (n * (t + 1)) // T):
-            i = np.uint64(i0)
-            im = invm[i]
-            vx = vel[i, 0] + h * (s_force[i, 0] * im + gravity[0])
-            vy = vel[i, 1] + h * (s_force[i, 1] * im + gravity[1])
-            vz = vel[i, 2] + h * (s_force[i, 2] * im + gravity[2])
-            vel[i, 0] = vx
-            vel[i, 1] = vy
-            vel[i, 2] = vz
-            ii = invI[i]
-            omg[i, 0] += h * s_torque[i, 0] * ii
-            omg[i, 1] += h * s_torque[i, 1] * ii
-            omg[i, 2] += h * s_torque[i, 2] * ii
-            dx = dt * vx
-            dy = dt * vy
-            dz = dt * vz
-            d2 = dx * dx + dy * dy + dz * dz
-            if not (d2 <= rad[i] * rad[i]):
-                if err[t, 0] < 0:
-                    err[t, 0] = i0
-                    err[t, 1] = ERR_NONFINITE if not math.isfinite(d2) else ERR_MOVED_TOO_FAR
-            px = pos[i, 0] + dx
-            py = pos[i, 1] + dy
-            pz = pos[i, 2] + dz
-            pos[i, 0] = px
-            pos[i, 1] = py
-            pos[i, 2] = pz
-            ex = px - ref[i, 0]
-            ey = py - ref[i, 1]
-            ez = pz - ref[i, 2]
-            e2 = ex * ex + ey * ey + ez * ez
-            if not (e2 <= m2):
-                m2 = e2
-        md[t] = m2
-
-
 @njit(cache=True)
-def _half_kick(i_start, i_end, vel, omg, invm, invI, s_force, s_torque, gravity, h, err, t):
-    """Half kick ``h`` [s] of spheres i_start .. i_end; the first non-finite one goes to ``err[t]``."""
-    for i0 in range(i_start, i_end):
-        i = np.uint64(i0)
-        im = invm[i]
-        ii = invI[i]
-        vel[i, 0] += h * (s_force[i, 0] * im + gravity[0])
-        vel[i, 1] += h * (s_force[i, 1] * im + gravity[1])
-        vel[i, 2] += h * (s_force[i, 2] * im + gravity[2])
-        omg[i, 0] += h * s_torque[i, 0] * ii
-        omg[i, 1] += h * s_torque[i, 1] * ii
-        omg[i, 2] += h * s_torque[i, 2] * ii
-        s = vel[i, 0] + vel[i, 1] + vel[i, 2] + omg[i, 0] + omg[i, 1] + omg[i, 2]
-        if not math.isfinite(s) and err[t, 0] < 0:
-            err[t, 0] = i0
-            err[t, 1] = ERR_NONFINITE
+def run_chunk(ctl, sph, bod, tab, planes, cur, spare, work, sensors, meshes, slots, scratch):
+    """Advance up to ``ctl.nsteps`` velocity-Verlet steps entirely in compiled code.
 
-
-@njit(parallel=True, cache=True)
-def kick_spheres(vel, omg, invm, invI, s_force, s_torque, gravity, dt, err, T):
-    """Second half kick of velocity Verlet; flags non-finite velocities."""
-    n = vel.shape[0]
-    for t in prange(T):
-        _half_kick(
-            (n * t) // T, (n * (t + 1)) // T, vel, omg, invm, invI, s_force, s_torque, gravity, 0.5 * dt,
-            err, t,
-        )
-
-
-@njit(parallel=True, cache=True)
-def reduce_bodies(b_pos, b_start, s_pos, s_force, s_torque, b_force, b_torque, T):
-    """Total force and torque (about the centre of mass) on each clump from its spheres."""
-    nb = b_pos.shape[0]
-    for t in prange(T):
-        for b in range((nb * t) // T, (nb * (t + 1)) // T):
-            fx = 0.0
-            fy = 0.0
-            fz = 0.0
-            tx = 0.0
-            ty = 0.0
-            tz = 0.0
-            for s in range(b_start[b], b_start[b + 1]):
-                rx = s_pos[s, 0] - b_pos[b, 0]
-                ry = s_pos[s, 1] - b_pos[b, 1]
-                rz = s_pos[s, 2] - b_pos[b, 2]
-                sfx = s_force[s, 0]
-                sfy = s_force[s, 1]
-                sfz = s_force[s, 2]
-                fx += sfx
-                fy += sfy
-                fz += sfz
-                tx += s_torque[s, 0] + ry * sfz - rz * sfy
-                ty += s_torque[s, 1] + rz * sfx - rx * sfz
-                tz += s_torque[s, 2] + rx * sfy - ry * sfx
-            b_force[b, 0] = fx
-            b_force[b, 1] = fy
-            b_force[b, 2] = fz
-            b_torque[b, 0] = tx
-            b_torque[b, 1] = ty
-            b_torque[b, 2] = tz
-
-
-@njit(parallel=True, cache=True)
-def update_clump_spheres(
-    b_pos, b_vel, b_L, b_q, b_invI, b_omg, b_start, s_off, s_pos, s_vel, s_omg, positions, T
-):
-    """Sphere velocities (and positions if ``positions``) from the rigid-body state."""
-    nb = b_pos.shape[0]
-    for t in prange(T):
-        for b in range((nb * t) // T, (nb * (t + 1)) // T):
-            q = b_q[b]
-            wx, wy, wz = _omega_from_L(q[0], q[1], q[2], q[3], b_invI[b], b_L[b, 0], b_L[b, 1], b_L[b, 2])
-            b_omg[b, 0] = wx
-            b_omg[b, 1] = wy
-            b_omg[b, 2] = wz
-            r00, r01, r02, r10, r11, r12, r20, r21, r22 = quat_to_matrix(q[0], q[1], q[2], q[3])
-            for s in range(b_start[b], b_start[b + 1]):
-                ox = s_off[s, 0]
-                oy = s_off[s, 1]
-                oz = s_off[s, 2]
-                rx = r00 * ox + r01 * oy + r02 * oz
-                ry = r10 * ox + r11 * oy + r12 * oz
-                rz = r20 * ox + r21 * oy + r22 * oz
-                if positions:
-                    s_pos[s, 0] = b_pos[b, 0] + rx
-                    s_pos[s, 1] = b_pos[b, 1] + ry
-                    s_pos[s, 2] = b_pos[b, 2] + rz
-                s_vel[s, 0] = b_vel[b, 0] + wy * rz - wz * ry
-                s_vel[s, 1] = b_vel[b, 1] + wz * rx - wx * rz
-                s_vel[s, 2] = b_vel[b, 2] + wx * ry - wy * rx
-                s_omg[s, 0] = wx
-                s_omg[s, 1] = wy
-                s_omg[s, 2] = wz
-
-
-@njit(parallel=True, cache=True)
-def kick_drift_bodies(b_pos, b_vel, b_L, b_q, b_invm, b_invI, b_force, b_torque, gravity, dt, drift, T):
-    """Half kick of the clumps (linear velocity, world angular momentum) and, if ``drift``, a drift.
-
-    The orientation is advanced with the implicit-midpoint angular velocity: the
-    spin at the half-rotated orientation (angular momentum held fixed during the
-    drift), a second-order, time-reversible update that keeps |q| = 1.
-    """
-    nb = b_pos.shape[0]
-    h = 0.5 * dt
-    for t in prange(T):
-        for b in range((nb * t) // T, (nb * (t + 1)) // T):
-            im = b_invm[b]
-            for a in range(3):
-                b_vel[b, a] += h * (b_force[b, a] * im + gravity[a])
-                b_L[b, a] += h * b_torque[b, a]
-            if drift:
-                for a in range(3):
-                    b_pos[b, a] += dt * b_vel[b, a]
-                q = b_q[b]
-                invI = b_invI[b]
-                Lx = b_L[b, 0]
-                Ly = b_L[b, 1]
-                Lz = b_L[b, 2]
-                q0 = q[0]
-                q1 = q[1]
-                q2 = q[2]
-                q3 = q[3]
-                wx, wy, wz = _omega_from_L(q0, q1, q2, q3, invI, Lx, Ly, Lz)
-                # two fixed-point passes of the implicit midpoint rule
-                for _ in range(2):
-                    h0, h1, h2, h3 = _rotate_quat(q0, q1, q2, q3, wx, wy, wz, h)
-                    wx, wy, wz = _omega_from_L(h0, h1, h2, h3, invI, Lx, Ly, Lz)
-                r0, r1, r2, r3 = _rotate_quat(q0, q1, q2, q3, wx, wy, wz, dt)
-                q[0] = r0
-                q[1] = r1
-                q[2] = r2
-                q[3] = r3
-
-
-@njit(parallel=True, cache=True)
-def max_displacement2(pos, ref, T, out):
-    """Largest squared displacement of any sphere since the last neighbour build [m^2]."""
-    n = pos.shape[0]
-    for t in prange(T):
-        m = 0.0
-        for i in range((n * t) // T, (n * (t + 1)) // T):
-            dx = pos[i, 0] - ref[i, 0]
-            dy = pos[i, 1] - ref[i, 1]
-            dz = pos[i, 2] - ref[i, 2]
-            d2 = dx * dx + dy * dy + dz * dz
-            if not (d2 <= m):
-                m = d2
-        out[t] = m
-    m = 0.0
-    for t in range(T):
-        if not (out[t] <= m):
-            m = out[t]
-    return m
-
-
-@njit(cache=True)
-def wrap_and_check(pos, lo, hi, periodic, ref, wrap):
-    """Wrap positions into periodic axes (if ``wrap``), copy them to ``ref``; count points outside the box."""
-    n = pos.shape[0]
-    count = 0
-    for i in range(n):
-        out = False
-        for a in range(3):
-            x = pos[i, a]
-            if periodic[a]:
-                if wrap:
-                    length = hi[a] - lo[a]
-                    x -= length * math.floor((x - lo[a]) / length)
-                    pos[i, a] = x
-            elif x < lo[a] or x > hi[a]:
-                out = True
-            ref[i, a] = x
-        if out:
-            count += 1
-    return count
-
-
-@njit(cache=True)
-def wrap_bodies(b_pos, lo, hi, periodic):
-    """Wrap clump centres into the periodic axes."""
-    for b in range(b_pos.shape[0]):
-        for a in range(3):
-            if periodic[a]:
-                length = hi[a] - lo[a]
-                b_pos[b, a] -= length * math.floor((b_pos[b, a] - lo[a]) / length)
-
-
-@njit(cache=True)
-def count_outside(points, lo, hi, periodic):
-    """Number of points outside the box along a non-periodic axis."""
-    count = 0
-    for i in range(points.shape[0]):
-        for a in range(3):
-            if not periodic[a] and (points[i, a] < lo[a] or points[i, a] > hi[a]):
-                count += 1
-                break
-    return count
-
-
-@njit(parallel=True, cache=True)
-def check_sphere_moves(s_vel, s_rad, dt, err, T):
-    """Flag a sphere whose velocity is non-finite or moves it more than its radius in one step."""
-    n = s_vel.shape[0]
-    for t in prange(T):
-        err[t, 0] = -1
-        err[t, 1] = 0
-        for i in range((n * t) // T, (n * (t + 1)) // T):
-            d2 = (s_vel[i, 0] ** 2 + s_vel[i, 1] ** 2 + s_vel[i, 2] ** 2) * dt * dt
-            if not (d2 <= s_rad[i] * s_rad[i]) and err[t, 0] < 0:
-                err[t, 0] = i
-                err[t, 1] = ERR_NONFINITE if not math.isfinite(d2) else ERR_MOVED_TOO_FAR
-
-
-@njit(cache=True)
-def _first_error(err, T):
-    for t in range(T):
-        if err[t, 0] >= 0:
-            return err[t, 0], err[t, 1]
-    return -1, 0
-
-
-@njit(cache=True)
-def run_chunk(
-    nsteps,
-    step0,
-    dt,
-    gravity,
-    lo,
-    hi,
-    periodic,
-    skin,
-    T,
-    rigid,
-    s_pos,
-    s_vel,
-    s_omg,
-    s_force,
-    s_torque,
-    s_ref,
-    s_rad,
-    s_mat,
-    s_uid,
-    s_body,
-    s_meff,
-    s_ieff,
-    s_invm,
-    s_invI,
-    b_pos,
-    b_vel,
-    b_L,
-    b_q,
-    b_omg,
-    b_force,
-    b_torque,
-    b_invm,
-    b_invI,
-    b_start,
-    s_off,
-    t_estar,
-    t_gstar,
-    t_beta,
-    t_mus,
-    t_mur,
-    t_etar,
-    t_model,
-    p_point,
-    p_normal,
-    p_mat,
-    p_ref,
-    p_ht,
-    p_hr,
-    use_hr,
-    p_flag,
-    a_off,
-    a_j,
-    a_uid,
-    a_ht,
-    a_hr,
-    a_row,
-    b_off,
-    b_j,
-    b_uid,
-    b_ht,
-    b_hr,
-    b_row,
-    row_of_uid,
-    bounds,
-    fbuf,
-    tbuf,
-    wall_part,
-    wall_last,
-    wall_acc,
-    flags,
-    sample_every,
-    samples,
-    sample_step,
-    err_out,
-    tris_body,
-    tri_mesh,
-    tris_world,
-    tris_cand,
-    mesh_pose,
-    mesh_vel,
-    mesh_ref,
-    mesh_moving,
-    mesh_mat,
-    any_moving,
-    cand_off,
-    cand_tri,
-    mc_mesh,
-    mc_normal,
-    mc_valid,
-    mc_ht,
-    mc_hr,
-    sc_point,
-    sc_normal,
-    sc_overlap,
-    sc_mesh,
-    sc_tri,
-    sc_map,
-    sc_ht,
-    sc_hr,
-    mesh_count,
-):
-    """Advance up to ``nsteps`` velocity-Verlet steps entirely in compiled code.
-
-    Returns ``(status, steps_done, n_samples, <current list arrays>, <spare list arrays>,
-    cand_off, cand_tri)`` (the last two: sphere-triangle candidate lists).
-    ``status`` is STATUS_DONE, STATUS_ERROR (``err_out`` = step, sphere index, kind) or
+    Arguments are the containers of :mod:`wheelloader.dem.state` (``RunControl``,
+    ``Spheres``, ``Bodies``, ``PairTables``, ``Planes``, the current and spare
+    ``NeighbourList``, ``Work``, ``Sensors``, ``Meshes``, ``MeshSlots``, ``MeshScratch``);
+    their arrays are updated in place. Returns a :class:`~wheelloader.dem.state.ChunkResult`:
+    ``status`` is STATUS_DONE, STATUS_ERROR (``ctl.err_out`` = step, sphere index, kind) or
     STATUS_HOUSEKEEPING (a spatial sort or a removal of particles that left the box is
-    due; the caller does it and calls again). Each call ends between two whole steps.
+    due; the caller does it and calls again), with the steps done, the sensor samples
+    written, the two neighbour lists (a build swaps and may regrow them) and the mesh
+    candidate lists. Each call ends between two whole steps.
     """
+    nsteps, step0, dt, gravity, lo, hi, periodic, skin, T, rigid, use_hr, flags, err_out = ctl
+    s_pos, s_vel, s_omg, s_ref, s_rad = sph.pos, sph.vel, sph.omg, sph.ref, sph.rad
+    s_force, s_torque = sph.force, sph.torque
+    s_invm, s_invI, s_off = sph.invm, sph.invI, sph.off
+    b_pos, b_vel, b_L, b_q, b_omg, b_force, b_torque, b_invm, b_invI, b_start = bod
+    p_point, p_normal = planes.point, planes.normal
+    a_off, a_j, a_uid, a_ht, a_hr, a_row = cur
+    b_off, b_j, b_uid, b_ht, b_hr, b_row = spare
+    wall_part, wall_last, wall_acc, sample_every, samples, sample_step = sensors
+    tris_body, tri_mesh = meshes.tris_body, meshes.tri_mesh
+    tris_world, tris_cand = meshes.tris_world, meshes.tris_cand
+    mesh_pose, mesh_moving, mesh_mat, any_moving = meshes.pose, meshes.moving, meshes.mat, meshes.any_moving
+    cand_off, cand_tri = meshes.cand_off, meshes.cand_tri
     length = hi - lo
     inv_length = 1.0 / length
     err = np.empty((T, 2), dtype=np.int64)
@@ -1692,30 +743,16 @@ def run_chunk(
     half_skin2 = 0.25 * skin * skin
     md_scratch = np.empty(T)
     p_near = np.zeros(s_pos.shape[0], dtype=np.int64)
-    t_cn, t_gt, t_mucdt, t_other, any_other = pair_tables(t_estar, t_gstar, t_beta, t_mur, t_model)
-    pair_in, pair_out, pair_idx, pair_touched = pair_scratch(T)
+    fac = pair_tables(tab.e_star, tab.g_star, tab.beta, tab.mu_r, tab.model)
+    dom = Domain(lo, hi, periodic, length, inv_length)
+    scr = pair_scratch(T)
     if P > 0:
         plane_near_flags(s_pos, s_rad, p_point, p_normal, skin, p_near, T)
     for s in range(nsteps):
         if flags[F_SORT_PENDING] != 0 or flags[F_REMOVE_PENDING] != 0:
-            return (
-                STATUS_HOUSEKEEPING,
-                s,
-                ns,
-                a_off,
-                a_j,
-                a_uid,
-                a_ht,
-                a_hr,
-                a_row,
-                b_off,
-                b_j,
-                b_uid,
-                b_ht,
-                b_hr,
-                b_row,
-                cand_off,
-                cand_tri,
+            return ChunkResult(
+                STATUS_HOUSEKEEPING, s, ns, NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row),
+                NeighbourList(b_off, b_j, b_uid, b_ht, b_hr, b_row), cand_off, cand_tri,
             )
         # first half kick and drift
         if rigid:
@@ -1734,24 +771,9 @@ def run_chunk(
             err_out[0] = step0 + s
             err_out[1] = i_bad
             err_out[2] = kind
-            return (
-                STATUS_ERROR,
-                s,
-                ns,
-                a_off,
-                a_j,
-                a_uid,
-                a_ht,
-                a_hr,
-                a_row,
-                b_off,
-                b_j,
-                b_uid,
-                b_ht,
-                b_hr,
-                b_row,
-                cand_off,
-                cand_tri,
+            return ChunkResult(
+                STATUS_ERROR, s, ns, NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row),
+                NeighbourList(b_off, b_j, b_uid, b_ht, b_hr, b_row), cand_off, cand_tri,
             )
         # neighbour list
         need = flags[F_FORCE_REBUILD] != 0
@@ -1773,30 +795,8 @@ def run_chunk(
             else:
                 outside = wrap_and_check(s_pos, lo, hi, periodic, s_ref, True)
             b_off, b_j, b_uid, b_ht, b_hr, b_row = build_neighbour_list(
-                s_pos,
-                s_rad,
-                s_uid,
-                s_body,
-                lo,
-                hi,
-                periodic,
-                skin,
-                T,
-                b_off,
-                b_j,
-                b_uid,
-                b_ht,
-                b_hr,
-                b_row,
-                a_off,
-                a_j,
-                a_uid,
-                a_ht,
-                a_hr,
-                a_row,
-                row_of_uid,
-                use_hr,
-                bounds,
+                sph, ctl, NeighbourList(b_off, b_j, b_uid, b_ht, b_hr, b_row),
+                NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row), work,
             )
             a_off, a_j, a_uid, a_ht, a_hr, a_row, b_off, b_j, b_uid, b_ht, b_hr, b_row = (
                 b_off,
@@ -1823,89 +823,12 @@ def run_chunk(
             if outside > 0:
                 flags[F_REMOVE_PENDING] = 1
         # forces
-        pair_forces(
-            s_pos,
-            s_vel,
-            s_omg,
-            s_rad,
-            s_mat,
-            s_meff,
-            s_ieff,
-            a_off,
-            a_j,
-            a_ht,
-            a_hr,
-            periodic,
-            length,
-            inv_length,
-            t_estar,
-            t_gstar,
-            t_mus,
-            t_mur,
-            t_etar,
-            t_model,
-            t_cn,
-            t_gt,
-            t_mucdt,
-            t_other,
-            any_other,
-            dt,
-            fbuf,
-            tbuf,
-            bounds,
-            T,
-            pair_in,
-            pair_out,
-            pair_idx,
-            pair_touched,
-        )
+        pair_forces(sph, NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row), dom, tab, fac, dt, work, T, scr)
         kick_fused = (not rigid) and mesh_mat.shape[0] == 0
         for t in range(T):
             err[t, 0] = -1
         finish_forces(
-            s_pos,
-            s_vel,
-            s_omg,
-            s_rad,
-            s_mat,
-            s_meff,
-            s_ieff,
-            fbuf,
-            tbuf,
-            s_force,
-            s_torque,
-            p_point,
-            p_normal,
-            p_mat,
-            p_ref,
-            p_ht,
-            p_hr,
-            use_hr,
-            p_flag,
-            p_near,
-            t_estar,
-            t_gstar,
-            t_cn,
-            t_gt,
-            t_mus,
-            t_mur,
-            t_etar,
-            t_model,
-            t_mucdt,
-            t_other,
-            any_other,
-            dt,
-            wall_part,
-            T,
-            kick_fused,
-            s_invm,
-            s_invI,
-            gravity,
-            err,
-            pair_in,
-            pair_out,
-            pair_idx,
-            pair_touched,
+            sph, work, planes, p_near, use_hr, tab, fac, dt, wall_part, T, kick_fused, gravity, err, scr
         )
         M = mesh_mat.shape[0]
         if M > 0:
@@ -1921,51 +844,7 @@ def run_chunk(
                 cand_off, cand_tri = mesh_candidates(s_pos, s_rad, tris_world, skin)
                 tris_cand[:] = tris_world
                 flags[F_MESH_REBUILD] = 0
-            mesh_forces(
-                s_pos,
-                s_vel,
-                s_omg,
-                s_rad,
-                s_mat,
-                s_meff,
-                s_ieff,
-                s_force,
-                s_torque,
-                cand_off,
-                cand_tri,
-                tris_world,
-                tri_mesh,
-                mesh_pose[s],
-                mesh_vel[s],
-                mesh_ref[s],
-                mesh_mat,
-                mc_mesh,
-                mc_normal,
-                mc_valid,
-                mc_ht,
-                mc_hr,
-                t_estar,
-                t_gstar,
-                t_cn,
-                t_gt,
-                t_mus,
-                t_mur,
-                t_etar,
-                t_model,
-                dt,
-                wall_part,
-                P,
-                sc_point,
-                sc_normal,
-                sc_overlap,
-                sc_mesh,
-                sc_tri,
-                sc_map,
-                sc_ht,
-                sc_hr,
-                mesh_count,
-                T,
-            )
+            mesh_forces(sph, meshes, s, cand_off, cand_tri, slots, tab, fac, dt, wall_part, P, scratch, T)
         for w in range(W):
             for c in range(6):
                 v = 0.0
@@ -1999,24 +878,9 @@ def run_chunk(
             err_out[0] = step0 + s
             err_out[1] = i_bad
             err_out[2] = kind
-            return (
-                STATUS_ERROR,
-                s + 1,
-                ns,
-                a_off,
-                a_j,
-                a_uid,
-                a_ht,
-                a_hr,
-                a_row,
-                b_off,
-                b_j,
-                b_uid,
-                b_ht,
-                b_hr,
-                b_row,
-                cand_off,
-                cand_tri,
+            return ChunkResult(
+                STATUS_ERROR, s + 1, ns, NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row),
+                NeighbourList(b_off, b_j, b_uid, b_ht, b_hr, b_row), cand_off, cand_tri,
             )
         # wall force sensors: average over the sampling interval
         for w in range(W):
@@ -2032,26 +896,8 @@ def run_chunk(
             sample_step[ns] = step0 + s + 1
             ns += 1
             flags[F_ACC_COUNT] = 0
-    return (
-        STATUS_DONE,
-        nsteps,
-        ns,
-        a_off,
-        a_j,
-        a_uid,
-        a_ht,
-        a_hr,
-        a_row,
-        b_off,
-        b_j,
-        b_uid,
-        b_ht,
-        b_hr,
-        b_row,
-        cand_off,
-        cand_tri,
+    return ChunkResult(
+        STATUS_DONE, nsteps, ns, NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row),
+        NeighbourList(b_off, b_j, b_uid, b_ht, b_hr, b_row), cand_off, cand_tri,
     )
 
-
-from ._mesh_kernels import max_corner_move2, mesh_forces, pose_triangles  # noqa: E402
-from .mesh import mesh_candidates  # noqa: E402

@@ -26,7 +26,7 @@ from . import checkpoint, diagnostics, particles
 from . import walls as _walls
 from ._inputs import vec3 as _vec3
 from .checkpoint import CHECKPOINT_FORMAT  # noqa: F401 - old import path
-from .clump import ClumpTemplate, quat_to_matrix
+from .clump import ClumpTemplate
 from .contact import (
     ROLL_EPSD,
     Interaction,
@@ -35,8 +35,22 @@ from .contact import (
     rayleigh_time,
 )
 from .diagnostics import SettleStatus
+from .integrator import MESH_WINDOW_STEPS, PoseWindow, tabulate_poses
 from .particles import ParticleView, SphereView
 from .reporters import ProgressReporter, Reporter, write_snapshot
+from .state import (
+    Bodies,
+    Meshes,
+    MeshScratch,
+    MeshSlots,
+    NeighbourList,
+    PairTables,
+    Planes,
+    RunControl,
+    Sensors,
+    Spheres,
+    Work,
+)
 from .walls import ForceHistory, Plane, Wall
 
 __all__ = ["Box", "Plane", "ForceHistory", "Simulation"]
@@ -200,6 +214,7 @@ class Simulation:
         self._cand_off = np.zeros(1, dtype=np.int64)
         self._cand_tri = np.zeros(0, dtype=np.int64)
         self._mesh_contacts = 0
+        self._pose_window: PoseWindow | None = None
         self._fbuf: np.ndarray | None = None
         self._tbuf: np.ndarray | None = None
         self._use_hr = False
@@ -396,7 +411,7 @@ class Simulation:
         self._resize_walls()
         return wall
 
-    def _mesh_kernel_args(self, nsteps: int, dt: float, T: int) -> tuple[Any, ...]:
+    def _mesh_kernel_args(self, nsteps: int, dt: float, T: int) -> tuple[Meshes, MeshSlots, MeshScratch]:
         """Mesh geometry, per-step poses/velocities of this chunk, contact slots and scratch arrays."""
         from .mesh import MAX_MESH_CONTACTS as KS
 
@@ -420,57 +435,33 @@ class Simulation:
             self._flags[K.F_MESH_POSED] = 0
             self._flags[K.F_MESH_REBUILD] = 1
         g = self._mesh_geom
-        S = nsteps if M else 0
-        pose = np.zeros((S, M, 7))
-        vel = np.zeros((S, M, 6))
-        ref = np.zeros((S, M, 3))
-        moving = np.array([m.motion is not None for m in self.meshes], dtype=np.bool_)
         if M:
-            times = self._t_ref + (self.step_count + 1 + np.arange(S) - self._step_ref) * dt
-            for k, mesh in enumerate(self.meshes):
-                if mesh.motion is None:
-                    pose[:, k, 3] = 1.0
-                    ref[:, k] = mesh.reference_point
-                    continue
-                x, q = mesh.motion.poses(times)
-                v, w = mesh.motion.velocities(times)
-                pose[:, k, :3], pose[:, k, 3:] = x, q
-                vel[:, k, :3], vel[:, k, 3:] = v, w
-                ref[:, k] = x + np.einsum("kij,j->ki", quat_to_matrix(q), mesh.reference_point)
+            win = self._mesh_poses(nsteps, dt)
+            rows = slice(self.step_count - win.first, self.step_count - win.first + nsteps)
+            pose, vel, ref = win.pose[rows], win.vel[rows], win.ref[rows]
+        else:
+            pose, vel, ref = np.zeros((0, 0, 7)), np.zeros((0, 0, 6)), np.zeros((0, 0, 3))
+        moving = np.array([m.motion is not None for m in self.meshes], dtype=np.bool_)
         n = self._s["uid"].shape[0]
         mc = self._mc if M else self._empty_mesh_slots(0)
         if self._cand_off.shape[0] != n + 1:
             self._cand_off = np.zeros(n + 1, dtype=np.int64)
             self._flags[K.F_MESH_REBUILD] = 1
         TT = T if M else 0
-        return (
-            g["tris_body"],
-            g["tri_mesh"],
-            g["tris_world"],
-            g["tris_cand"],
-            pose,
-            vel,
-            ref,
-            moving,
-            np.array([self._material_index(m.material) for m in self.meshes], dtype=np.int64),
-            bool(moving.any()),
-            self._cand_off,
-            self._cand_tri,
-            mc["mesh"],
-            mc["normal"],
-            mc["valid"],
-            mc["ht"],
-            mc["hr"],
-            np.zeros((TT, KS, 3)),
-            np.zeros((TT, KS, 3)),
-            np.zeros((TT, KS)),
-            np.zeros((TT, KS), dtype=np.int64),
-            np.zeros((TT, KS), dtype=np.int64),
-            np.zeros((TT, KS), dtype=np.int64),
-            np.zeros((TT, KS, 3)),
-            np.zeros((TT, KS, 3)),
-            np.zeros(max(TT, 1), dtype=np.int64),
+        meshes = Meshes(
+            tris_body=g["tris_body"], tri_mesh=g["tri_mesh"], tris_world=g["tris_world"],
+            tris_cand=g["tris_cand"], pose=pose, vel=vel, ref=ref, moving=moving,
+            mat=np.array([self._material_index(m.material) for m in self.meshes], dtype=np.int64),
+            any_moving=bool(moving.any()), cand_off=self._cand_off, cand_tri=self._cand_tri,
         )
+        slots = MeshSlots(mesh=mc["mesh"], normal=mc["normal"], valid=mc["valid"], ht=mc["ht"], hr=mc["hr"])
+        scratch = MeshScratch(
+            point=np.zeros((TT, KS, 3)), normal=np.zeros((TT, KS, 3)), overlap=np.zeros((TT, KS)),
+            mesh=np.zeros((TT, KS), dtype=np.int64), tri=np.zeros((TT, KS), dtype=np.int64),
+            map=np.zeros((TT, KS), dtype=np.int64), ht=np.zeros((TT, KS, 3)), hr=np.zeros((TT, KS, 3)),
+            count=np.zeros(max(TT, 1), dtype=np.int64),
+        )
+        return meshes, slots, scratch
 
     @property
     def walls(self) -> list[Wall]:
@@ -600,8 +591,42 @@ class Simulation:
             best = k if best == 0 else min(best, k)
         return best
 
+    def _pose_key(self, dt: float) -> tuple[Any, ...]:
+        return (dt, self._t_ref, self._step_ref, tuple((m, m.motion, m.reference_point.tobytes())
+                                                        for m in self.meshes))
+
+    def _pose_window_steps(self, nsteps: int, dt: float) -> int:
+        """Steps the next compiled call may run: at most to the end of the tabulated pose window."""
+        if not self.meshes:
+            return nsteps
+        win = self._pose_window
+        if win is not None and win.holds(self._pose_key(dt), self.step_count):
+            return min(nsteps, win.end - self.step_count)
+        return min(nsteps, MESH_WINDOW_STEPS)
+
+    def _mesh_poses(self, nsteps: int, dt: float) -> PoseWindow:
+        """The pose window holding the next ``nsteps`` steps (tabulated anew only when the last
+        one does not; an early return of the compiled loop reuses it)."""
+        key = self._pose_key(dt)
+        if self._pose_window is None or not self._pose_window.holds(key, self.step_count, nsteps):
+            times = self._t_ref + (self.step_count + 1 + np.arange(nsteps) - self._step_ref) * dt
+            self._pose_window = tabulate_poses(self.meshes, key, self.step_count, times)
+        return self._pose_window
+
     def _run_kernel(self, nsteps: int, dt: float) -> int:
-        """One call of the compiled loop (stops early for housekeeping or an error)."""
+        """Calls of the compiled loop, one per mesh pose window, until ``nsteps`` steps are done
+        or a call stops early for housekeeping (done here; returns the steps done) or an error."""
+        done = 0
+        while done < nsteps:
+            window = self._pose_window_steps(nsteps - done, dt)
+            k, status = self._run_window(window, dt)
+            done += k
+            if status != K.STATUS_DONE:
+                break
+        return done
+
+    def _run_window(self, nsteps: int, dt: float) -> tuple[int, int]:
+        """One call of the compiled loop: (steps done, status)."""
         self._ensure_buffers()
         tab = self._get_tables()
         s, b, a, sp = self._s, self._b, self._list, self._spare
@@ -622,101 +647,52 @@ class Simulation:
         p_hr = self._p_hr if self._use_hr else self._p_ht
         wall_part = np.zeros((T, W, 6))
         b_start = self._body_start()
-        mk = self._mesh_kernel_args(nsteps, dt, T)
+        meshes, slots, scratch = self._mesh_kernel_args(nsteps, dt, T)
+        ctl = RunControl(
+            nsteps=nsteps, step0=self.step_count, dt=dt, gravity=self.gravity, lo=self.domain.lo,
+            hi=self.domain.hi, periodic=np.array(self.domain.periodic), skin=self._skin(), threads=T,
+            rigid=self._rigid, use_hr=self._use_hr, flags=self._flags, err_out=err_out,
+        )
+        spheres = Spheres(
+            pos=s["pos"], vel=s["vel"], omg=s["omg"], force=s["force"], torque=s["torque"], ref=s["ref"],
+            rad=s["rad"], mat=s["mat"], uid=s["uid"], body=s["body"], meff=s["meff"], ieff=s["ieff"],
+            invm=s["invm"], invI=s["invI"], off=s["off"],
+        )
+        bodies = Bodies(
+            pos=b["pos"], vel=b["vel"], L=b["L"], q=b["q"], omg=b["omg"], force=b["force"],
+            torque=b["torque"], invm=b["invm"], invI=b["invI"], start=b_start,
+        )
+        tables = PairTables(
+            e_star=tab["e_star"], g_star=tab["g_star"], beta=tab["beta"], mu_s=tab["mu_s"],
+            mu_r=tab["mu_r"], eta_r=tab["eta_r"], model=tab["model"],
+        )
+        planes = Planes(
+            point=p_point, normal=p_normal, mat=p_mat, ref=p_ref, ht=self._p_ht, hr=p_hr, flag=self._p_flag
+        )
+        work = Work(row_of_uid=self._row_of_uid, bounds=self._bounds, fbuf=self._fbuf, tbuf=self._tbuf)
+        sensors = Sensors(
+            wall_part=wall_part, wall_last=self._wall_last, wall_acc=self._wall_acc, every=self.sensor_every,
+            samples=samples, sample_step=sample_step,
+        )
         prev_threads = numba.get_num_threads()
         # T is the number of work chunks (it fixes the summation order, hence the results);
         # the OS threads running them are capped at what numba has (e.g. under taskset)
         numba.set_num_threads(min(T, numba.config.NUMBA_NUM_THREADS))
         try:
             out = K.run_chunk(
-                nsteps,
-                self.step_count,
-                dt,
-                self.gravity,
-                self.domain.lo,
-                self.domain.hi,
-                np.array(self.domain.periodic),
-                self._skin(),
-                T,
-                self._rigid,
-                s["pos"],
-                s["vel"],
-                s["omg"],
-                s["force"],
-                s["torque"],
-                s["ref"],
-                s["rad"],
-                s["mat"],
-                s["uid"],
-                s["body"],
-                s["meff"],
-                s["ieff"],
-                s["invm"],
-                s["invI"],
-                b["pos"],
-                b["vel"],
-                b["L"],
-                b["q"],
-                b["omg"],
-                b["force"],
-                b["torque"],
-                b["invm"],
-                b["invI"],
-                b_start,
-                s["off"],
-                tab["e_star"],
-                tab["g_star"],
-                tab["beta"],
-                tab["mu_s"],
-                tab["mu_r"],
-                tab["eta_r"],
-                tab["model"],
-                p_point,
-                p_normal,
-                p_mat,
-                p_ref,
-                self._p_ht,
-                p_hr,
-                self._use_hr,
-                self._p_flag,
-                a["off"],
-                a["j"],
-                a["uid"],
-                a["ht"],
-                a["hr"] if self._use_hr else a["ht"],
-                a["row"],
-                sp["off"],
-                sp["j"],
-                sp["uid"],
-                sp["ht"],
-                sp["hr"] if self._use_hr else sp["ht"],
-                sp["row"],
-                self._row_of_uid,
-                self._bounds,
-                self._fbuf,
-                self._tbuf,
-                wall_part,
-                self._wall_last,
-                self._wall_acc,
-                self._flags,
-                self.sensor_every,
-                samples,
-                sample_step,
-                err_out,
-                *mk,
+                ctl, spheres, bodies, tables, planes, self._neighbour_list(a), self._neighbour_list(sp), work,
+                sensors, meshes, slots, scratch,
             )
         finally:
             numba.set_num_threads(prev_threads)
-        status, done, ns = int(out[0]), int(out[1]), int(out[2])
-        keys = ("off", "j", "uid", "ht", "hr", "row")
-        new_a = dict(zip(keys, out[3:9], strict=True))
-        new_b = dict(zip(keys, out[9:15], strict=True))
+        status, done, ns = out.status, out.steps_done, out.n_samples
+        new_a, new_b = out.current._asdict(), out.spare._asdict()
         if not self._use_hr:
             new_a["hr"] = np.zeros((0, 3))
             new_b["hr"] = np.zeros((0, 3))
         self._list, self._spare = new_a, new_b
-        self._cand_off, self._cand_tri = out[15], out[16]
-        self._mesh_contacts = int(mk[-1].sum()) if self.meshes else 0
+        self._cand_off, self._cand_tri = out.cand_off, out.cand_tri
+        self._mesh_contacts = int(scratch.count.sum()) if self.meshes else 0
         self.step_count += done
         # wall sensors
         for w, wall in enumerate(self.walls):
@@ -729,7 +705,14 @@ class Simulation:
             self._raise_error(err_out)
         if status == K.STATUS_HOUSEKEEPING:
             self._housekeeping()
-        return done
+        return done, status
+
+    def _neighbour_list(self, d: dict[str, np.ndarray]) -> NeighbourList:
+        """The kernel container of a list dict (``hr`` is ``ht`` when no pair uses epsd)."""
+        return NeighbourList(
+            off=d["off"], j=d["j"], uid=d["uid"], ht=d["ht"], hr=d["hr"] if self._use_hr else d["ht"],
+            row=d["row"],
+        )
 
     def _raise_error(self, err_out: np.ndarray) -> None:
         step, idx, kind = (int(v) for v in err_out)
