@@ -107,11 +107,30 @@ STATUS_HOUSEKEEPING = 2
 # contact's cost), then scatter the forces. PAIR_BLOCK is not a power of two so the scratch
 # columns do not fall into the same cache sets.
 PAIR_BLOCK = 136
-# gathered columns: d (3), r_i, r_j, v_i - v_j (3), w_i (3), w_j (3), m_i, m_j, I_i, I_j,
-# tangential history (3), E*, G*, mu_s, c_n, ratio_t, mu_r (CDT pairs only)
+
+# Scratch columns (each PAIR_BLOCK entries long, see _col). Pair inputs gathered by
+# _gather_block: d = x_i - x_j (3), r_i, r_j, v_i - v_j (3), w_i (3), w_j (3), m_i, m_j, I_i,
+# I_j, tangential history (3), E*, G*, mu_s, c_n, ratio_t, mu_r (CDT pairs only, else 0).
+(PI_DX, PI_DY, PI_DZ, PI_RI, PI_RJ, PI_VX, PI_VY, PI_VZ, PI_WIX, PI_WIY, PI_WIZ, PI_WJX, PI_WJY, PI_WJZ,
+ PI_MI, PI_MJ, PI_II, PI_IJ, PI_HX, PI_HY, PI_HZ, PI_ESTAR, PI_GSTAR, PI_MUS, PI_CN, PI_RATIO_T,
+ PI_MU_CDT) = range(27)
 PAIR_IN = 27
-# results: force on i (3), torque on i (3), torque on j (3), new history (3), F_n, F_e, k_n
+# pair results of _contact_block: force on i (3), torque on i (3), torque on j (3), new tangential
+# history (3), F_n, F_e = k_n d, k_n
+(PO_FX, PO_FY, PO_FZ, PO_TIX, PO_TIY, PO_TIZ, PO_TJX, PO_TJY, PO_TJZ, PO_HX, PO_HY, PO_HZ, PO_FN, PO_FE,
+ PO_KN) = range(15)
 PAIR_OUT = 15
+# sphere-plane inputs gathered in finish_forces (they fit in the pair columns): unit normal (3),
+# overlap, R_i, v_i (3), w_i (3), m_i, I_i, tangential history (3), E*, G*, mu_s, c_n, ratio_t,
+# CDT mu_r
+(WI_NX, WI_NY, WI_NZ, WI_OVERLAP, WI_RI, WI_VX, WI_VY, WI_VZ, WI_WX, WI_WY, WI_WZ, WI_M, WI_I, WI_HX,
+ WI_HY, WI_HZ, WI_ESTAR, WI_GSTAR, WI_MUS, WI_CN, WI_RATIO_T, WI_MU_CDT) = range(22)
+# sphere-plane results of _plane_block: force (3), torque (3), new history (3), F_n, F_e, k_n
+(WO_FX, WO_FY, WO_FZ, WO_TX, WO_TY, WO_TZ, WO_HX, WO_HY, WO_HZ, WO_FN, WO_FE, WO_KN) = range(12)
+# index columns (uint64): a pair's spheres i, j and list slot, and the slots out of contact;
+# a plane contact's sphere and plane
+IX_I, IX_J, IX_SLOT, IX_FREE = range(4)
+IX_PLANE = 1
 _FASTMATH = {"nsz", "arcp", "contract", "afn"}
 
 
@@ -156,21 +175,21 @@ def _contact_block(X, Y, nct, dt):
     """
     for c0 in range(nct):
         c = np.uint64(c0)
-        dx = X[c]
-        dy = X[_col(c, 1)]
-        dz = X[_col(c, 2)]
-        ri = X[_col(c, 3)]
-        rj = X[_col(c, 4)]
-        oix = X[_col(c, 8)]
-        oiy = X[_col(c, 9)]
-        oiz = X[_col(c, 10)]
-        ojx = X[_col(c, 11)]
-        ojy = X[_col(c, 12)]
-        ojz = X[_col(c, 13)]
-        mei = X[_col(c, 14)]
-        mej = X[_col(c, 15)]
-        iei = X[_col(c, 16)]
-        iej = X[_col(c, 17)]
+        dx = X[_col(c, PI_DX)]
+        dy = X[_col(c, PI_DY)]
+        dz = X[_col(c, PI_DZ)]
+        ri = X[_col(c, PI_RI)]
+        rj = X[_col(c, PI_RJ)]
+        oix = X[_col(c, PI_WIX)]
+        oiy = X[_col(c, PI_WIY)]
+        oiz = X[_col(c, PI_WIZ)]
+        ojx = X[_col(c, PI_WJX)]
+        ojy = X[_col(c, PI_WJY)]
+        ojz = X[_col(c, PI_WJZ)]
+        mei = X[_col(c, PI_MI)]
+        mej = X[_col(c, PI_MJ)]
+        iei = X[_col(c, PI_II)]
+        iej = X[_col(c, PI_IJ)]
         rsum = ri + rj
         dist = math.sqrt(dx * dx + dy * dy + dz * dz)
         inv = 1.0 / dist
@@ -185,14 +204,14 @@ def _contact_block(X, Y, nct, dt):
         wx = ai * oix + aj * ojx
         wy = ai * oiy + aj * ojy
         wz = ai * oiz + aj * ojz
-        vrx = X[_col(c, 5)] - (wy * nz - wz * ny)
-        vry = X[_col(c, 6)] - (wz * nx - wx * nz)
-        vrz = X[_col(c, 7)] - (wx * ny - wy * nx)
+        vrx = X[_col(c, PI_VX)] - (wy * nz - wz * ny)
+        vry = X[_col(c, PI_VY)] - (wz * nx - wx * nz)
+        vrz = X[_col(c, PI_VZ)] - (wx * ny - wy * nx)
         fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz = hertz_mindlin_law(
             nx, ny, nz, vrx, vry, vrz, overlap,
-            X[_col(c, 21)], X[_col(c, 22)], r_star, mei * mej / (mei + mej),
-            X[_col(c, 24)], X[_col(c, 25)], X[_col(c, 23)],
-            X[_col(c, 18)], X[_col(c, 19)], X[_col(c, 20)], dt,
+            X[_col(c, PI_ESTAR)], X[_col(c, PI_GSTAR)], r_star, mei * mej / (mei + mej),
+            X[_col(c, PI_CN)], X[_col(c, PI_RATIO_T)], X[_col(c, PI_MUS)],
+            X[_col(c, PI_HX)], X[_col(c, PI_HY)], X[_col(c, PI_HZ)], dt,
         )
         # torque of the tangential force: (-a n) x F_t on i, (-a_j n) x F_t on j
         cx = ny * ftz - nz * fty
@@ -200,24 +219,24 @@ def _contact_block(X, Y, nct, dt):
         cz = nx * fty - ny * ftx
         # CDT rolling torque (mu_r is 0 for pairs of other models: zero torque)
         rx, ry, rz = rolling_torque_cdt(
-            oix - ojx, oiy - ojy, oiz - ojz, nx, ny, nz, X[_col(c, 26)] * fe * r_star,
+            oix - ojx, oiy - ojy, oiz - ojz, nx, ny, nz, X[_col(c, PI_MU_CDT)] * fe * r_star,
             iei * iej, iei + iej, dt,
         )
-        Y[c] = fx
-        Y[_col(c, 1)] = fy
-        Y[_col(c, 2)] = fz
-        Y[_col(c, 3)] = rx - ai * cx
-        Y[_col(c, 4)] = ry - ai * cy
-        Y[_col(c, 5)] = rz - ai * cz
-        Y[_col(c, 6)] = -rx - aj * cx
-        Y[_col(c, 7)] = -ry - aj * cy
-        Y[_col(c, 8)] = -rz - aj * cz
-        Y[_col(c, 9)] = hx
-        Y[_col(c, 10)] = hy
-        Y[_col(c, 11)] = hz
-        Y[_col(c, 12)] = fn
-        Y[_col(c, 13)] = fe
-        Y[_col(c, 14)] = kn
+        Y[_col(c, PO_FX)] = fx
+        Y[_col(c, PO_FY)] = fy
+        Y[_col(c, PO_FZ)] = fz
+        Y[_col(c, PO_TIX)] = rx - ai * cx
+        Y[_col(c, PO_TIY)] = ry - ai * cy
+        Y[_col(c, PO_TIZ)] = rz - ai * cz
+        Y[_col(c, PO_TJX)] = -rx - aj * cx
+        Y[_col(c, PO_TJY)] = -ry - aj * cy
+        Y[_col(c, PO_TJZ)] = -rz - aj * cz
+        Y[_col(c, PO_HX)] = hx
+        Y[_col(c, PO_HY)] = hy
+        Y[_col(c, PO_HZ)] = hz
+        Y[_col(c, PO_FN)] = fn
+        Y[_col(c, PO_FE)] = fe
+        Y[_col(c, PO_KN)] = kn
 
 
 @njit(fastmath=_FASTMATH, cache=True)
@@ -260,15 +279,15 @@ def _gather_block(
             rsum = ri + rj
             touching = dx * dx + dy * dy + dz * dz < rsum * rsum
             c = np.uint64(nct)
-            X[c] = dx
-            X[_col(c, 1)] = dy
-            X[_col(c, 2)] = dz
-            X[_col(c, 3)] = ri
-            X[_col(c, 4)] = rj
-            I[c] = iu
-            I[_col(c, 1)] = j
-            I[_col(c, 2)] = ku
-            I[_col(np.uint64(nfree), 3)] = ku
+            X[_col(c, PI_DX)] = dx
+            X[_col(c, PI_DY)] = dy
+            X[_col(c, PI_DZ)] = dz
+            X[_col(c, PI_RI)] = ri
+            X[_col(c, PI_RJ)] = rj
+            I[_col(c, IX_I)] = iu
+            I[_col(c, IX_J)] = j
+            I[_col(c, IX_SLOT)] = ku
+            I[_col(np.uint64(nfree), IX_FREE)] = ku
             nct += touching
             nfree += 1 - touching
             k += 1
@@ -276,71 +295,71 @@ def _gather_block(
             i += 1
     # pairs out of contact start afresh when they touch again
     for q0 in range(nfree):
-        kf = I[_col(np.uint64(q0), 3)]
+        kf = I[_col(np.uint64(q0), IX_FREE)]
         ht[kf, 0] = 0.0
         ht[kf, 1] = 0.0
         ht[kf, 2] = 0.0
     for c0 in range(nct):
         c = np.uint64(c0)
-        iu = I[c]
-        j = I[_col(c, 1)]
-        ku = I[_col(c, 2)]
+        iu = I[_col(c, IX_I)]
+        j = I[_col(c, IX_J)]
+        ku = I[_col(c, IX_SLOT)]
         mi = np.uint64(mat[iu])
         mj = np.uint64(mat[j])
-        X[_col(c, 5)] = vel[iu, 0] - vel[j, 0]
-        X[_col(c, 6)] = vel[iu, 1] - vel[j, 1]
-        X[_col(c, 7)] = vel[iu, 2] - vel[j, 2]
-        X[_col(c, 8)] = omg[iu, 0]
-        X[_col(c, 9)] = omg[iu, 1]
-        X[_col(c, 10)] = omg[iu, 2]
-        X[_col(c, 11)] = omg[j, 0]
-        X[_col(c, 12)] = omg[j, 1]
-        X[_col(c, 13)] = omg[j, 2]
-        X[_col(c, 14)] = meff[iu]
-        X[_col(c, 15)] = meff[j]
-        X[_col(c, 16)] = ieff[iu]
-        X[_col(c, 17)] = ieff[j]
-        X[_col(c, 18)] = ht[ku, 0]
-        X[_col(c, 19)] = ht[ku, 1]
-        X[_col(c, 20)] = ht[ku, 2]
-        X[_col(c, 21)] = t_estar[mi, mj]
-        X[_col(c, 22)] = t_gstar[mi, mj]
-        X[_col(c, 23)] = t_mus[mi, mj]
-        X[_col(c, 24)] = t_cn[mi, mj]
-        X[_col(c, 25)] = t_gt[mi, mj]
-        X[_col(c, 26)] = t_mucdt[mi, mj]
+        X[_col(c, PI_VX)] = vel[iu, 0] - vel[j, 0]
+        X[_col(c, PI_VY)] = vel[iu, 1] - vel[j, 1]
+        X[_col(c, PI_VZ)] = vel[iu, 2] - vel[j, 2]
+        X[_col(c, PI_WIX)] = omg[iu, 0]
+        X[_col(c, PI_WIY)] = omg[iu, 1]
+        X[_col(c, PI_WIZ)] = omg[iu, 2]
+        X[_col(c, PI_WJX)] = omg[j, 0]
+        X[_col(c, PI_WJY)] = omg[j, 1]
+        X[_col(c, PI_WJZ)] = omg[j, 2]
+        X[_col(c, PI_MI)] = meff[iu]
+        X[_col(c, PI_MJ)] = meff[j]
+        X[_col(c, PI_II)] = ieff[iu]
+        X[_col(c, PI_IJ)] = ieff[j]
+        X[_col(c, PI_HX)] = ht[ku, 0]
+        X[_col(c, PI_HY)] = ht[ku, 1]
+        X[_col(c, PI_HZ)] = ht[ku, 2]
+        X[_col(c, PI_ESTAR)] = t_estar[mi, mj]
+        X[_col(c, PI_GSTAR)] = t_gstar[mi, mj]
+        X[_col(c, PI_MUS)] = t_mus[mi, mj]
+        X[_col(c, PI_CN)] = t_cn[mi, mj]
+        X[_col(c, PI_RATIO_T)] = t_gt[mi, mj]
+        X[_col(c, PI_MU_CDT)] = t_mucdt[mi, mj]
     return nct, i, k
 
 
 @njit(cache=True)
 def _other_rolling(X, Y, c, i, j, k, hr, model, mu_r, eta_r, dt):
     """EDEM-standard or epsd rolling torque of gathered contact ``c`` on (i, j) [N m]."""
-    dx = X[c]
-    dy = X[_col(c, 1)]
-    dz = X[_col(c, 2)]
-    ri = X[_col(c, 3)]
-    rj = X[_col(c, 4)]
+    dx = X[_col(c, PI_DX)]
+    dy = X[_col(c, PI_DY)]
+    dz = X[_col(c, PI_DZ)]
+    ri = X[_col(c, PI_RI)]
+    rj = X[_col(c, PI_RJ)]
     dist = math.sqrt(dx * dx + dy * dy + dz * dz)
     nx = dx / dist
     ny = dy / dist
     nz = dz / dist
     overlap = ri + rj - dist
-    oix = X[_col(c, 8)]
-    oiy = X[_col(c, 9)]
-    oiz = X[_col(c, 10)]
-    ojx = X[_col(c, 11)]
-    ojy = X[_col(c, 12)]
-    ojz = X[_col(c, 13)]
-    mei = X[_col(c, 14)]
-    mej = X[_col(c, 15)]
-    fn = Y[_col(c, 12)]
+    oix = X[_col(c, PI_WIX)]
+    oiy = X[_col(c, PI_WIY)]
+    oiz = X[_col(c, PI_WIZ)]
+    ojx = X[_col(c, PI_WJX)]
+    ojy = X[_col(c, PI_WJY)]
+    ojz = X[_col(c, PI_WJZ)]
+    mei = X[_col(c, PI_MI)]
+    mej = X[_col(c, PI_MJ)]
+    fn = Y[_col(c, PO_FN)]
     if model == ROLL_EDEM_STANDARD:
         # each sphere's own spin and lever arm (EDEM "standard rolling friction")
         tix, tiy, tiz = rolling_torque_constant(
-            oix, oiy, oiz, mu_r * abs(fn) * (ri - 0.5 * overlap), X[_col(c, 16)], dt
+            oix, oiy, oiz, mu_r * abs(fn) * (ri - 0.5 * overlap), X[_col(c, PI_II)], dt
         )
         tjx, tjy, tjz = rolling_torque_constant(
-            ojx, ojy, ojz, mu_r * abs(fn) * (rj - 0.5 * overlap), X[_col(c, 17)], dt
+            ojx, ojy, ojz, mu_r * abs(fn) * (rj - 0.5 * overlap), X[_col(c, PI_IJ)], dt
         )
         return tix, tiy, tiz, tjx, tjy, tjz
     wrx = oix - ojx
@@ -353,7 +372,7 @@ def _other_rolling(X, Y, c, i, j, k, hr, model, mu_r, eta_r, dt):
     ii = mei * ri * ri
     jj = mej * rj * rj
     rx, ry, rz = rolling_torque_epsd(
-        hr[k], nx, ny, nz, wrx, wry, wrz, Y[_col(c, 14)], Y[_col(c, 13)], ri * rj / (ri + rj), mu_r,
+        hr[k], nx, ny, nz, wrx, wry, wrz, Y[_col(c, PO_KN)], Y[_col(c, PO_FE)], ri * rj / (ri + rj), mu_r,
         eta_r, ROLLING_INERTIA_FACTOR * ii * jj / (ii + jj), dt,
     )
     return rx, ry, rz, -rx, -ry, -rz
@@ -399,21 +418,21 @@ def pair_forces(sph, nl, dom, tab, fac, dt, work, T, scr):
             _contact_block(X, Y, nct, dt)
             for c0 in range(nct):
                 c = np.uint64(c0)
-                ii = I[c]
-                j = I[_col(c, 1)]
-                kk = I[_col(c, 2)]
-                fx = Y[c]
-                fy = Y[_col(c, 1)]
-                fz = Y[_col(c, 2)]
-                tix = Y[_col(c, 3)]
-                tiy = Y[_col(c, 4)]
-                tiz = Y[_col(c, 5)]
-                tjx = Y[_col(c, 6)]
-                tjy = Y[_col(c, 7)]
-                tjz = Y[_col(c, 8)]
-                ht[kk, 0] = Y[_col(c, 9)]
-                ht[kk, 1] = Y[_col(c, 10)]
-                ht[kk, 2] = Y[_col(c, 11)]
+                ii = I[_col(c, IX_I)]
+                j = I[_col(c, IX_J)]
+                kk = I[_col(c, IX_SLOT)]
+                fx = Y[_col(c, PO_FX)]
+                fy = Y[_col(c, PO_FY)]
+                fz = Y[_col(c, PO_FZ)]
+                tix = Y[_col(c, PO_TIX)]
+                tiy = Y[_col(c, PO_TIY)]
+                tiz = Y[_col(c, PO_TIZ)]
+                tjx = Y[_col(c, PO_TJX)]
+                tjy = Y[_col(c, PO_TJY)]
+                tjz = Y[_col(c, PO_TJZ)]
+                ht[kk, 0] = Y[_col(c, PO_HX)]
+                ht[kk, 1] = Y[_col(c, PO_HY)]
+                ht[kk, 2] = Y[_col(c, PO_HZ)]
                 if any_other:
                     mi = mat[ii]
                     mj = mat[j]
@@ -456,44 +475,44 @@ def _plane_block(X, Y, nw, dt):
     """
     for c0 in range(nw):
         c = np.uint64(c0)
-        nx = X[c]
-        ny = X[_col(c, 1)]
-        nz = X[_col(c, 2)]
-        overlap = X[_col(c, 3)]
-        ri = X[_col(c, 4)]
-        oix = X[_col(c, 8)]
-        oiy = X[_col(c, 9)]
-        oiz = X[_col(c, 10)]
+        nx = X[_col(c, WI_NX)]
+        ny = X[_col(c, WI_NY)]
+        nz = X[_col(c, WI_NZ)]
+        overlap = X[_col(c, WI_OVERLAP)]
+        ri = X[_col(c, WI_RI)]
+        oix = X[_col(c, WI_WX)]
+        oiy = X[_col(c, WI_WY)]
+        oiz = X[_col(c, WI_WZ)]
         a = ri - 0.5 * overlap
         wx = a * oix
         wy = a * oiy
         wz = a * oiz
-        vrx = X[_col(c, 5)] - (wy * nz - wz * ny)
-        vry = X[_col(c, 6)] - (wz * nx - wx * nz)
-        vrz = X[_col(c, 7)] - (wx * ny - wy * nx)
+        vrx = X[_col(c, WI_VX)] - (wy * nz - wz * ny)
+        vry = X[_col(c, WI_VY)] - (wz * nx - wx * nz)
+        vrz = X[_col(c, WI_VZ)] - (wx * ny - wy * nx)
         fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz = hertz_mindlin_law(
-            nx, ny, nz, vrx, vry, vrz, overlap, X[_col(c, 16)], X[_col(c, 17)], ri, X[_col(c, 11)],
-            X[_col(c, 19)], X[_col(c, 20)], X[_col(c, 18)], X[_col(c, 13)], X[_col(c, 14)],
-            X[_col(c, 15)], dt,
+            nx, ny, nz, vrx, vry, vrz, overlap, X[_col(c, WI_ESTAR)], X[_col(c, WI_GSTAR)], ri,
+            X[_col(c, WI_M)], X[_col(c, WI_CN)], X[_col(c, WI_RATIO_T)], X[_col(c, WI_MUS)],
+            X[_col(c, WI_HX)], X[_col(c, WI_HY)], X[_col(c, WI_HZ)], dt,
         )
         cx = ny * ftz - nz * fty
         cy = nz * ftx - nx * ftz
         cz = nx * fty - ny * ftx
         rx, ry, rz = rolling_torque_cdt(
-            oix, oiy, oiz, nx, ny, nz, X[_col(c, 21)] * fe * ri, X[_col(c, 12)], 1.0, dt
+            oix, oiy, oiz, nx, ny, nz, X[_col(c, WI_MU_CDT)] * fe * ri, X[_col(c, WI_I)], 1.0, dt
         )
-        Y[c] = fx
-        Y[_col(c, 1)] = fy
-        Y[_col(c, 2)] = fz
-        Y[_col(c, 3)] = rx - a * cx
-        Y[_col(c, 4)] = ry - a * cy
-        Y[_col(c, 5)] = rz - a * cz
-        Y[_col(c, 6)] = hx
-        Y[_col(c, 7)] = hy
-        Y[_col(c, 8)] = hz
-        Y[_col(c, 9)] = fn
-        Y[_col(c, 10)] = fe
-        Y[_col(c, 11)] = kn
+        Y[_col(c, WO_FX)] = fx
+        Y[_col(c, WO_FY)] = fy
+        Y[_col(c, WO_FZ)] = fz
+        Y[_col(c, WO_TX)] = rx - a * cx
+        Y[_col(c, WO_TY)] = ry - a * cy
+        Y[_col(c, WO_TZ)] = rz - a * cz
+        Y[_col(c, WO_HX)] = hx
+        Y[_col(c, WO_HY)] = hy
+        Y[_col(c, WO_HZ)] = hz
+        Y[_col(c, WO_FN)] = fn
+        Y[_col(c, WO_FE)] = fe
+        Y[_col(c, WO_KN)] = kn
 
 
 @njit(parallel=True, cache=True)
@@ -602,51 +621,51 @@ def finish_forces(sph, work, planes, p_near, use_p_hr, tab, fac, dt, wall_part, 
                     mi = mat[i]
                     mw = p_mat[p]
                     c = np.uint64(nw)
-                    X[c] = nx
-                    X[_col(c, 1)] = ny
-                    X[_col(c, 2)] = nz
-                    X[_col(c, 3)] = overlap
-                    X[_col(c, 4)] = rad[i]
-                    X[_col(c, 5)] = vel[i, 0]
-                    X[_col(c, 6)] = vel[i, 1]
-                    X[_col(c, 7)] = vel[i, 2]
-                    X[_col(c, 8)] = omg[i, 0]
-                    X[_col(c, 9)] = omg[i, 1]
-                    X[_col(c, 10)] = omg[i, 2]
-                    X[_col(c, 11)] = meff[i]
-                    X[_col(c, 12)] = ieff[i]
-                    X[_col(c, 13)] = p_ht[p, i, 0]
-                    X[_col(c, 14)] = p_ht[p, i, 1]
-                    X[_col(c, 15)] = p_ht[p, i, 2]
-                    X[_col(c, 16)] = t_estar[mi, mw]
-                    X[_col(c, 17)] = t_gstar[mi, mw]
-                    X[_col(c, 18)] = t_mus[mi, mw]
-                    X[_col(c, 19)] = t_cn[mi, mw]
-                    X[_col(c, 20)] = t_gt[mi, mw]
-                    X[_col(c, 21)] = t_mucdt[mi, mw]
-                    I[c] = i
-                    I[_col(c, 1)] = p
+                    X[_col(c, WI_NX)] = nx
+                    X[_col(c, WI_NY)] = ny
+                    X[_col(c, WI_NZ)] = nz
+                    X[_col(c, WI_OVERLAP)] = overlap
+                    X[_col(c, WI_RI)] = rad[i]
+                    X[_col(c, WI_VX)] = vel[i, 0]
+                    X[_col(c, WI_VY)] = vel[i, 1]
+                    X[_col(c, WI_VZ)] = vel[i, 2]
+                    X[_col(c, WI_WX)] = omg[i, 0]
+                    X[_col(c, WI_WY)] = omg[i, 1]
+                    X[_col(c, WI_WZ)] = omg[i, 2]
+                    X[_col(c, WI_M)] = meff[i]
+                    X[_col(c, WI_I)] = ieff[i]
+                    X[_col(c, WI_HX)] = p_ht[p, i, 0]
+                    X[_col(c, WI_HY)] = p_ht[p, i, 1]
+                    X[_col(c, WI_HZ)] = p_ht[p, i, 2]
+                    X[_col(c, WI_ESTAR)] = t_estar[mi, mw]
+                    X[_col(c, WI_GSTAR)] = t_gstar[mi, mw]
+                    X[_col(c, WI_MUS)] = t_mus[mi, mw]
+                    X[_col(c, WI_CN)] = t_cn[mi, mw]
+                    X[_col(c, WI_RATIO_T)] = t_gt[mi, mw]
+                    X[_col(c, WI_MU_CDT)] = t_mucdt[mi, mw]
+                    I[_col(c, IX_I)] = i
+                    I[_col(c, IX_PLANE)] = p
                     nw += 1
                 p_flag[i] = bits
                 b1 += 1
             _plane_block(X, Y, nw, dt)
             for c0 in range(nw):
                 c = np.uint64(c0)
-                i = I[c]
-                p = np.int64(I[_col(c, 1)])
-                cfx = Y[c]
-                cfy = Y[_col(c, 1)]
-                cfz = Y[_col(c, 2)]
-                ctx = Y[_col(c, 3)]
-                cty = Y[_col(c, 4)]
-                ctz = Y[_col(c, 5)]
-                p_ht[p, i, 0] = Y[_col(c, 6)]
-                p_ht[p, i, 1] = Y[_col(c, 7)]
-                p_ht[p, i, 2] = Y[_col(c, 8)]
-                nx = X[c]
-                ny = X[_col(c, 1)]
-                nz = X[_col(c, 2)]
-                overlap = X[_col(c, 3)]
+                i = I[_col(c, IX_I)]
+                p = np.int64(I[_col(c, IX_PLANE)])
+                cfx = Y[_col(c, WO_FX)]
+                cfy = Y[_col(c, WO_FY)]
+                cfz = Y[_col(c, WO_FZ)]
+                ctx = Y[_col(c, WO_TX)]
+                cty = Y[_col(c, WO_TY)]
+                ctz = Y[_col(c, WO_TZ)]
+                p_ht[p, i, 0] = Y[_col(c, WO_HX)]
+                p_ht[p, i, 1] = Y[_col(c, WO_HY)]
+                p_ht[p, i, 2] = Y[_col(c, WO_HZ)]
+                nx = X[_col(c, WI_NX)]
+                ny = X[_col(c, WI_NY)]
+                nz = X[_col(c, WI_NZ)]
+                overlap = X[_col(c, WI_OVERLAP)]
                 if any_other:
                     mi = mat[i]
                     mw = p_mat[p]
@@ -654,8 +673,8 @@ def finish_forces(sph, work, planes, p_near, use_p_hr, tab, fac, dt, wall_part, 
                         # planes rest: the spin relative to the wall is the sphere's own
                         rx, ry, rz = _other_rolling_wall(
                             p_hr, p, i, nx, ny, nz, overlap, rad[i], omg[i, 0], omg[i, 1], omg[i, 2],
-                            omg[i, 0], omg[i, 1], omg[i, 2], meff[i], ieff[i], Y[_col(c, 9)],
-                            Y[_col(c, 10)], Y[_col(c, 11)], t_model[mi, mw], t_mur[mi, mw],
+                            omg[i, 0], omg[i, 1], omg[i, 2], meff[i], ieff[i], Y[_col(c, WO_FN)],
+                            Y[_col(c, WO_FE)], Y[_col(c, WO_KN)], t_model[mi, mw], t_mur[mi, mw],
                             t_etar[mi, mw], dt,
                         )
                         ctx += rx

@@ -515,23 +515,22 @@ def damping_prefactors(beta, e_star, g_star):
     return -2.0 * _SQRT_5_6 * beta * np.sqrt(2.0 * e_star), np.sqrt(4.0 * g_star / e_star)
 
 
+# The contact law is composed of sub-models in the way LAMMPS' ``pair_style granular`` composes
+# its ``hertz/material`` normal, ``mindlin`` tangential and ``sds``/``epsd``-like rolling
+# sub-models (LAMMPS documentation, "pair_style granular"): each is a small inlined function
+# on scalars, written once and called by the pair, plane and mesh paths of the kernels.
 @njit(inline="always", cache=True)
-def hertz_mindlin_law(
-    nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_star, m_star, c_n, ratio_t, mu_s, hx, hy, hz, dt
-):
-    """Normal plus tangential Hertz-Mindlin force on i, without branches (the kernels' form).
+def normal_hertz(nx, ny, nz, vrx, vry, vrz, overlap, e_star, r_star, m_star, c_n):
+    """Normal sub-model: Hertz spring with the EDEM / LIGGGHTS viscous damping (EDEM Theory
+    Reference Guide, "Hertz-Mindlin (no slip)"), branch-free.
 
-    The Hertz normal force with viscous damping, then the Mindlin spring with history: one root
-    sqrt(R* d) gives S_n = 2 E* sqrt(R* d) and S_t = 8 G* sqrt(R* d), one more the damping
-    (``c_n``, ``ratio_t`` from :func:`damping_prefactors`). The stored tangential
-    displacement ``h`` [m] is incremented by v_t dt and projected onto the tangent plane;
-    when |F_t| exceeds mu_s |F_n| the force is scaled back to the Coulomb limit (no
-    damping) and ``h`` with it. Branch-free, so a loop over contacts vectorises.
+    S_n = 2 E* sqrt(R* d), the elastic force F_e = 2/3 S_n d = 4/3 E* sqrt(R*) d^1.5 and the
+    damping gamma_n = ``c_n`` sqrt(sqrt(R* d) m*) (``c_n`` from :func:`damping_prefactors`);
     ``vr`` is the contact-point relative velocity (i minus j) [m/s], ``n`` the unit normal
-    from j to i, ``overlap`` d [m]. Returns ``(fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx,
-    hy, hz)``: total force on i and its tangential part [N], the normal force (unclipped,
-    as LIGGGHTS 3.8), the elastic normal force k_n d [N], k_n = S_n 2/3 [N/m], the new
-    tangential displacement [m].
+    from j to i, ``overlap`` d [m]. Returns ``(fn, fe, kn, vn, root, gamma_n)``: the normal
+    force F_e - gamma_n v_n [N] (unclipped, as LIGGGHTS 3.8), F_e [N], k_n = 2/3 S_n [N/m],
+    the normal relative velocity [m/s], sqrt(R* d) [m] and gamma_n [kg/s], the last two for
+    the tangential sub-model.
     """
     root = math.sqrt(r_star * overlap)
     s_n = 2.0 * e_star * root
@@ -539,6 +538,23 @@ def hertz_mindlin_law(
     gamma_n = c_n * math.sqrt(root * m_star)
     vn = vrx * nx + vry * ny + vrz * nz
     fn = fe - gamma_n * vn
+    return fn, fe, (2.0 / 3.0) * s_n, vn, root, gamma_n
+
+
+@njit(inline="always", cache=True)
+def tangential_mindlin(
+    nx, ny, nz, vrx, vry, vrz, vn, root, gamma_n, fn, g_star, ratio_t, mu_s, hx, hy, hz, dt
+):
+    """Tangential sub-model: Mindlin (no slip) spring on the stored displacement with a Coulomb
+    cap, LIGGGHTS 3.8 ``tangential history`` exactly, branch-free.
+
+    The stored tangential displacement ``h`` [m] is incremented by v_t dt and projected onto
+    the tangent plane; S_t = 8 G* sqrt(R* d) (``root`` = sqrt(R* d) and ``gamma_n`` from
+    :func:`normal_hertz`, damping gamma_n ``ratio_t``). When |F_t| exceeds mu_s |F_n| the
+    spring force is scaled back to the Coulomb limit (no damping) and ``h`` with it.
+    Returns ``(ftx, fty, ftz, hx, hy, hz)``: the tangential force on i [N] and the new
+    displacement [m].
+    """
     vtx = vrx - vn * nx
     vty = vry - vn * ny
     vtz = vrz - vn * nz
@@ -565,6 +581,28 @@ def hertz_mindlin_law(
     hx *= ratio
     hy *= ratio
     hz *= ratio
-    return (
-        fn * nx + ftx, fn * ny + fty, fn * nz + ftz, ftx, fty, ftz, fn, fe, (2.0 / 3.0) * s_n, hx, hy, hz
+    return ftx, fty, ftz, hx, hy, hz
+
+
+@njit(inline="always", cache=True)
+def hertz_mindlin_law(
+    nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_star, m_star, c_n, ratio_t, mu_s, hx, hy, hz, dt
+):
+    """Normal plus tangential Hertz-Mindlin force on i, without branches (the kernels' form).
+
+    The composition of :func:`normal_hertz` and :func:`tangential_mindlin`: one root
+    sqrt(R* d) gives S_n = 2 E* sqrt(R* d) and S_t = 8 G* sqrt(R* d), one more the damping
+    (``c_n``, ``ratio_t`` from :func:`damping_prefactors`). Branch-free, so a loop over
+    contacts vectorises. ``vr`` is the contact-point relative velocity (i minus j) [m/s],
+    ``n`` the unit normal from j to i, ``overlap`` d [m], ``h`` the stored tangential
+    displacement [m]. Returns ``(fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz)``: total
+    force on i and its tangential part [N], the normal force (unclipped, as LIGGGHTS 3.8),
+    the elastic normal force k_n d [N], k_n = S_n 2/3 [N/m], the new tangential displacement [m].
+    """
+    fn, fe, kn, vn, root, gamma_n = normal_hertz(
+        nx, ny, nz, vrx, vry, vrz, overlap, e_star, r_star, m_star, c_n
     )
+    ftx, fty, ftz, hx, hy, hz = tangential_mindlin(
+        nx, ny, nz, vrx, vry, vrz, vn, root, gamma_n, fn, g_star, ratio_t, mu_s, hx, hy, hz, dt
+    )
+    return fn * nx + ftx, fn * ny + fty, fn * nz + ftz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz
