@@ -1,7 +1,12 @@
 """Compiled contact pieces shared by the plane path (:mod:`._kernels`) and the mesh path
-(:mod:`._mesh_kernels`): the sphere-wall Hertz-Mindlin contact with its rolling torque, and
-the rotation matrix of a quaternion. Both kernel modules import from here, so neither
-imports the other.
+(:mod:`._mesh_kernels`): the sphere-wall Hertz-Mindlin contact (:func:`wall_contact`), its
+rolling torque (:func:`wall_rolling`, the wall form of the one rolling dispatch
+:func:`~.contact.rolling_torque`), and the rotation matrix of a quaternion. Both kernel
+modules import from here, so neither imports the other.
+
+The normal, tangential and rolling sub-models themselves (:func:`~.contact.normal_hertz`,
+:func:`~.contact.tangential_mindlin`, :func:`~.contact.rolling_torque`) live in
+:mod:`.contact` and are inlined into every path.
 
 Units: SI (m, s, kg, N, N m, rad).
 """
@@ -10,16 +15,9 @@ from __future__ import annotations
 
 from numba import njit
 
-from .contact import (
-    ROLL_CDT,
-    ROLL_EDEM_STANDARD,
-    hertz_mindlin_law,
-    rolling_torque_cdt,
-    rolling_torque_constant,
-    rolling_torque_epsd,
-)
+from .contact import hertz_mindlin_law, rolling_torque
 
-__all__ = ["ROLLING_INERTIA_FACTOR", "quat_to_matrix", "wall_contact"]
+__all__ = ["ROLLING_INERTIA_FACTOR", "quat_to_matrix", "wall_contact", "wall_rolling"]
 
 #: Moment of inertia of a solid sphere about a tangent axis through its contact point, in
 #: units of m r^2: 2/5 about the centre plus 1 (parallel-axis theorem). The epsd rolling
@@ -47,57 +45,28 @@ def quat_to_matrix(q0, q1, q2, q3):
 
 
 @njit(cache=True)
-def wall_contact(
-    ht3,
-    hr3,
-    ha,
-    hb,
-    px,
-    py,
-    pz,
-    nx,
-    ny,
-    nz,
-    overlap,
-    ri,
-    vix,
-    viy,
-    viz,
-    wix,
-    wiy,
-    wiz,
-    wvx,
-    wvy,
-    wvz,
-    wwx,
-    wwy,
-    wwz,
-    m_i,
-    i_i,
-    e_star,
-    g_star,
-    c_n,
-    ratio_t,
-    mu_s,
-    mu_r,
-    eta_r,
-    model,
-    dt,
-):
+def wall_contact(hist, slot, n, overlap, sphere, wall, coef, roll, dt):
     """Force and torque on a sphere touching a wall (R* = R_i, m* = m_i).
 
-    The contact's tangential history is ``ht3[ha, hb]`` (3,) [m] and its epsd rolling torque
-    ``hr3[ha, hb]`` [N m], both updated in place (indices, not views: a view per contact
-    costs reference counting in the plane loop).
+    ``hist`` = (ht3, hr3): the contact's tangential history is ``ht3[slot]`` (3,) [m] and its
+    epsd rolling torque ``hr3[slot]`` [N m], both updated in place (``slot`` = (a, b) indices,
+    not views: a view per contact costs reference counting in the loops).
 
-    ``(px, py, pz)`` is the sphere centre, ``n`` the unit normal from the wall contact
-    point to the centre, ``wv``/``ww`` the wall's velocity at the contact point and its
-    angular velocity. The contact point is the middle of the overlap, ``a = R_i - d/2``
-    from the centre, as for two spheres and as LIGGGHTS 3.8 takes it for walls; ``a`` is
-    the lever of the tangential force and of the EDEM-standard rolling torque (CDT takes R*).
-    ``c_n``, ``ratio_t``: damping factors of the material pair (:func:`pair_tables`).
-    Returns (fx, fy, fz, tx, ty, tz) on the sphere [N, N m].
+    ``n`` = (nx, ny, nz) is the unit normal from the wall contact point to the centre,
+    ``overlap`` d [m], ``sphere`` = (R_i, v_i (3), w_i (3), m_i, I_i), ``wall`` = (the wall's
+    velocity at the contact point (3), its angular velocity (3)). The contact point is the
+    middle of the overlap, ``a = R_i - d/2`` from the centre, as for two spheres and as
+    LIGGGHTS 3.8 takes it for walls; ``a`` is the lever of the tangential force and of the
+    EDEM-standard rolling torque (CDT takes R*). ``coef`` = (E*, G*, c_n, ratio_t, mu_s) of
+    the material pair (``c_n``, ``ratio_t``: damping factors, :func:`pair_tables`), ``roll``
+    = (rolling model code, mu_r, eta_r). Returns (fx, fy, fz, tx, ty, tz) on the sphere [N, N m].
     """
+    ht3, hr3 = hist
+    ha, hb = slot
+    nx, ny, nz = n
+    ri, vix, viy, viz, wix, wiy, wiz, m_i, i_i = sphere
+    wvx, wvy, wvz, wwx, wwy, wwz = wall
+    e_star, g_star, c_n, ratio_t, mu_s = coef
     a = ri - 0.5 * overlap
     wx = a * wix
     wy = a * wiy
@@ -118,16 +87,10 @@ def wall_contact(
     tx = -a * cx
     ty = -a * cy
     tz = -a * cz
-    if mu_r > 0.0:
-        if model == ROLL_CDT:
-            rx, ry, rz = rolling_torque_cdt(
-                wix - wwx, wiy - wwy, wiz - wwz, nx, ny, nz, mu_r * fe * ri, i_i, 1.0, dt
-            )
-        else:
-            rx, ry, rz = _other_rolling_wall(
-                hr3, ha, hb, nx, ny, nz, overlap, ri, wix, wiy, wiz, wix - wwx, wiy - wwy, wiz - wwz,
-                m_i, i_i, fn, fe, kn, model, mu_r, eta_r, dt,
-            )
+    if roll[1] > 0.0:
+        rx, ry, rz = wall_rolling(
+            hr3, slot, n, overlap, ri, (wix, wiy, wiz), m_i, i_i, (wwx, wwy, wwz), (fn, fe, kn), roll, dt
+        )
         tx += rx
         ty += ry
         tz += rz
@@ -135,20 +98,17 @@ def wall_contact(
 
 
 @njit(cache=True)
-def _other_rolling_wall(
-    hr3, ha, hb, nx, ny, nz, overlap, ri, wx, wy, wz, wrx, wry, wrz, m_i, i_i, fn, fe, kn, model, mu_r,
-    eta_r, dt,
-):
-    """EDEM-standard or epsd rolling torque of a sphere on a wall [N m].
+def wall_rolling(hr3, slot, n, overlap, ri, w_i, m_i, i_i, wall_w, forces, roll, dt):
+    """Rolling torque [N m] on a sphere touching a wall: :func:`~.contact.rolling_torque` with
+    R* = R_i, the lever a = R_i - d/2, the inertia I_i and the rolling inertia 1.4 m_i R_i^2.
 
-    ``w`` is the sphere's own spin (EDEM standard), ``wr`` its spin relative to the wall
-    (epsd, whose spring torque ``hr3[ha, hb]`` is updated in place); ``fn``, ``fe`` [N] and
-    ``kn`` [N/m] come from the Hertz-Mindlin law of the contact.
+    ``hr3[slot]`` (3,) is the epsd spring torque, updated in place; ``w_i`` the sphere's spin
+    and ``wall_w`` the wall's (zero for a plane) [rad/s]; ``forces`` = (F_n, F_e, k_n) of the
+    contact's Hertz-Mindlin law [N, N, N/m]; ``roll`` = (model code, mu_r, eta_r).
     """
-    if model == ROLL_EDEM_STANDARD:
-        return rolling_torque_constant(wx, wy, wz, mu_r * abs(fn) * (ri - 0.5 * overlap), i_i, dt)
-    wn = wrx * nx + wry * ny + wrz * nz
-    return rolling_torque_epsd(
-        hr3[ha, hb], nx, ny, nz, wrx - wn * nx, wry - wn * ny, wrz - wn * nz, kn, fe, ri, mu_r, eta_r,
-        ROLLING_INERTIA_FACTOR * m_i * ri * ri, dt,
+    fn, fe, kn = forces
+    tx, ty, tz, _, _, _ = rolling_torque(
+        roll, n, w_i, wall_w, (ri - 0.5 * overlap, 0.0),
+        (i_i, 0.0, i_i, 1.0, ROLLING_INERTIA_FACTOR * m_i * ri * ri), ri, fn, fe, kn, hr3, slot, dt,
     )
+    return tx, ty, tz

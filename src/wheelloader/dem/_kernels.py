@@ -34,7 +34,7 @@ import numpy as np
 from numba import njit, prange
 
 from ._cache import invalidate_stale_kernel_cache
-from ._contact_kernels import ROLLING_INERTIA_FACTOR, _other_rolling_wall
+from ._contact_kernels import ROLLING_INERTIA_FACTOR, wall_rolling
 from ._integrate_kernels import (
     ERR_MOVED_TOO_FAR,
     ERR_NONFINITE,
@@ -53,15 +53,7 @@ from ._integrate_kernels import (
 )
 from ._mesh_kernels import max_corner_move2, mesh_forces, pose_triangles
 from ._neighbour_kernels import CONTACT_COST, _min_image, build_neighbour_list, chunk_bounds
-from .contact import (
-    ROLL_CDT,
-    ROLL_EDEM_STANDARD,
-    damping_prefactors,
-    hertz_mindlin_law,
-    rolling_torque_cdt,
-    rolling_torque_constant,
-    rolling_torque_epsd,
-)
+from .contact import ROLL_CDT, damping_prefactors, hertz_mindlin_law, rolling_torque, rolling_torque_cdt
 from .mesh import mesh_candidates
 from .state import ChunkResult, Domain, NeighbourList, PairFactors, PairScratch
 
@@ -332,8 +324,12 @@ def _gather_block(
 
 
 @njit(cache=True)
-def _other_rolling(X, Y, c, i, j, k, hr, model, mu_r, eta_r, dt):
-    """EDEM-standard or epsd rolling torque of gathered contact ``c`` on (i, j) [N m]."""
+def _other_rolling(X, Y, c, hr, k, roll, dt):
+    """Rolling torque of gathered contact ``c`` on (i, j) [N m] for the models that the
+    vectorised block leaves out (EDEM standard, epsd): :func:`~.contact.rolling_torque` with
+    R* = R_i R_j / (R_i + R_j), levers a = R - d/2, reduced inertia I_i I_j / (I_i + I_j) and
+    rolling inertia 1.4 (m_i R_i^2)(m_j R_j^2) / (m_i R_i^2 + m_j R_j^2). ``hr[k]`` is the
+    pair's epsd spring torque, ``roll`` = (model code, mu_r, eta_r)."""
     dx = X[_col(c, PI_DX)]
     dy = X[_col(c, PI_DY)]
     dz = X[_col(c, PI_DZ)]
@@ -344,38 +340,19 @@ def _other_rolling(X, Y, c, i, j, k, hr, model, mu_r, eta_r, dt):
     ny = dy / dist
     nz = dz / dist
     overlap = ri + rj - dist
-    oix = X[_col(c, PI_WIX)]
-    oiy = X[_col(c, PI_WIY)]
-    oiz = X[_col(c, PI_WIZ)]
-    ojx = X[_col(c, PI_WJX)]
-    ojy = X[_col(c, PI_WJY)]
-    ojz = X[_col(c, PI_WJZ)]
     mei = X[_col(c, PI_MI)]
     mej = X[_col(c, PI_MJ)]
-    fn = Y[_col(c, PO_FN)]
-    if model == ROLL_EDEM_STANDARD:
-        # each sphere's own spin and lever arm (EDEM "standard rolling friction")
-        tix, tiy, tiz = rolling_torque_constant(
-            oix, oiy, oiz, mu_r * abs(fn) * (ri - 0.5 * overlap), X[_col(c, PI_II)], dt
-        )
-        tjx, tjy, tjz = rolling_torque_constant(
-            ojx, ojy, ojz, mu_r * abs(fn) * (rj - 0.5 * overlap), X[_col(c, PI_IJ)], dt
-        )
-        return tix, tiy, tiz, tjx, tjy, tjz
-    wrx = oix - ojx
-    wry = oiy - ojy
-    wrz = oiz - ojz
-    wn = wrx * nx + wry * ny + wrz * nz
-    wrx -= wn * nx
-    wry -= wn * ny
-    wrz -= wn * nz
+    iei = X[_col(c, PI_II)]
+    iej = X[_col(c, PI_IJ)]
     ii = mei * ri * ri
     jj = mej * rj * rj
-    rx, ry, rz = rolling_torque_epsd(
-        hr[k], nx, ny, nz, wrx, wry, wrz, Y[_col(c, PO_KN)], Y[_col(c, PO_FE)], ri * rj / (ri + rj), mu_r,
-        eta_r, ROLLING_INERTIA_FACTOR * ii * jj / (ii + jj), dt,
+    return rolling_torque(
+        roll, (nx, ny, nz), (X[_col(c, PI_WIX)], X[_col(c, PI_WIY)], X[_col(c, PI_WIZ)]),
+        (X[_col(c, PI_WJX)], X[_col(c, PI_WJY)], X[_col(c, PI_WJZ)]),
+        (ri - 0.5 * overlap, rj - 0.5 * overlap),
+        (iei, iej, iei * iej, iei + iej, ROLLING_INERTIA_FACTOR * ii * jj / (ii + jj)), ri * rj / (ri + rj),
+        Y[_col(c, PO_FN)], Y[_col(c, PO_FE)], Y[_col(c, PO_KN)], hr, k, dt,
     )
-    return rx, ry, rz, -rx, -ry, -rz
 
 
 @njit(parallel=True, cache=True)
@@ -438,7 +415,7 @@ def pair_forces(sph, nl, dom, tab, fac, dt, work, T, scr):
                     mj = mat[j]
                     if t_other[mi, mj]:
                         rix, riy, riz, rjx, rjy, rjz = _other_rolling(
-                            X, Y, c, ii, j, kk, hr, t_model[mi, mj], t_mur[mi, mj], t_etar[mi, mj], dt
+                            X, Y, c, hr, kk, (t_model[mi, mj], t_mur[mi, mj], t_etar[mi, mj]), dt
                         )
                         tix += rix
                         tiy += riy
@@ -671,11 +648,11 @@ def finish_forces(sph, work, planes, p_near, use_p_hr, tab, fac, dt, wall_part, 
                     mw = p_mat[p]
                     if t_other[mi, mw]:
                         # planes rest: the spin relative to the wall is the sphere's own
-                        rx, ry, rz = _other_rolling_wall(
-                            p_hr, p, i, nx, ny, nz, overlap, rad[i], omg[i, 0], omg[i, 1], omg[i, 2],
-                            omg[i, 0], omg[i, 1], omg[i, 2], meff[i], ieff[i], Y[_col(c, WO_FN)],
-                            Y[_col(c, WO_FE)], Y[_col(c, WO_KN)], t_model[mi, mw], t_mur[mi, mw],
-                            t_etar[mi, mw], dt,
+                        rx, ry, rz = wall_rolling(
+                            p_hr, (p, i), (nx, ny, nz), overlap, rad[i], (omg[i, 0], omg[i, 1], omg[i, 2]),
+                            meff[i], ieff[i], (0.0, 0.0, 0.0),
+                            (Y[_col(c, WO_FN)], Y[_col(c, WO_FE)], Y[_col(c, WO_KN)]),
+                            (t_model[mi, mw], t_mur[mi, mw], t_etar[mi, mw]), dt,
                         )
                         ctx += rx
                         cty += ry

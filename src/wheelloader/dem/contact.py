@@ -53,7 +53,15 @@ The two constant-torque models are guarded against flipping the spin in one step
 a torque never exceeds what brings the (relative) spin to zero in that step.
 
 The kernels are small ``@njit(inline="always")`` functions on scalars and 3-vectors
-so the time-step loop compiles them into one body without calls.
+so the time-step loop compiles them into one body without calls. They are composed as
+LAMMPS' ``pair_style granular`` composes its sub-models (LAMMPS documentation,
+"pair_style granular": ``hertz/material`` normal, ``mindlin`` tangential, ``sds``/``epsd``-like
+rolling): :func:`normal_hertz` (normal), :func:`tangential_mindlin` (tangential, with history
+and Coulomb cap), both composed by :func:`hertz_mindlin_law`, and the one rolling dispatch
+:func:`rolling_torque` over :func:`rolling_torque_constant` (EDEM standard, EDEM Theory
+Reference Guide), :func:`rolling_torque_cdt` and :func:`rolling_torque_epsd` (Ai et al.,
+Powder Technol. 206 (2011) 269-282). The pair, plane and mesh paths of the kernels all call
+these; none writes a contact law of its own.
 """
 
 from __future__ import annotations
@@ -466,6 +474,54 @@ def rolling_torque_epsd(hist, nx, ny, nz, wrx, wry, wrz, k_n, fn_elastic, r_star
     hist[1] = hy
     hist[2] = hz
     return tx, ty, tz
+
+
+
+@njit(inline="always", cache=True)
+def rolling_torque(roll, n, w_i, w_j, lever, inertia, r_star, fn, fe, kn, hist, at, dt):
+    """Rolling sub-model dispatch: the torques on i and on j [N m] of the contact's rolling model.
+
+    The one place where the rolling model is chosen, for the pair, plane and mesh paths
+    (as LAMMPS' ``pair_style granular`` picks its rolling sub-model): EDEM standard
+    (:func:`rolling_torque_constant` on each sphere's own spin, EDEM Theory Reference Guide),
+    CDT (:func:`rolling_torque_cdt`) or epsd (:func:`rolling_torque_epsd`), Ai et al.,
+    Powder Technol. 206 (2011) 269-282, types A and C.
+
+    ``roll`` = (model code, mu_r, eta_r); ``n`` the unit normal from j to i; ``w_i``, ``w_j``
+    the angular velocities [rad/s] (j a wall: the wall's); ``lever`` = (a_i, a_j) [m], the
+    contact radii of EDEM standard; ``inertia`` = (I_i, I_j, I_num, I_den, I_r) [kg m^2]: the
+    inertias that cap the EDEM torques, the reduced inertia I_num / I_den that caps the CDT
+    torque and the epsd rolling inertia; ``r_star`` R* [m]; ``fn``, ``fe`` [N] and ``kn``
+    [N/m] from :func:`normal_hertz`; ``hist[at]`` (3,) the epsd spring torque, updated in
+    place (indexed here, so no view is made for the other models). Returns
+    ``(tix, tiy, tiz, tjx, tjy, tjz)``; a wall's part (j) is not used. Callers apply it only
+    where mu_r > 0; the vectorised pair and plane blocks evaluate the CDT branch themselves
+    (:func:`rolling_torque_cdt` with mu_r masked to 0 for the other models, branch-free) and
+    call this for the other models.
+    """
+    model, mu_r, eta_r = roll
+    nx, ny, nz = n
+    wix, wiy, wiz = w_i
+    wjx, wjy, wjz = w_j
+    if model == ROLL_EDEM_STANDARD:
+        # each sphere's own spin and lever arm (EDEM "standard rolling friction")
+        tix, tiy, tiz = rolling_torque_constant(wix, wiy, wiz, mu_r * abs(fn) * lever[0], inertia[0], dt)
+        tjx, tjy, tjz = rolling_torque_constant(wjx, wjy, wjz, mu_r * abs(fn) * lever[1], inertia[1], dt)
+        return tix, tiy, tiz, tjx, tjy, tjz
+    wrx = wix - wjx
+    wry = wiy - wjy
+    wrz = wiz - wjz
+    if model == ROLL_CDT:
+        rx, ry, rz = rolling_torque_cdt(
+            wrx, wry, wrz, nx, ny, nz, mu_r * fe * r_star, inertia[2], inertia[3], dt
+        )
+        return rx, ry, rz, -rx, -ry, -rz
+    wn = wrx * nx + wry * ny + wrz * nz
+    rx, ry, rz = rolling_torque_epsd(
+        hist[at], nx, ny, nz, wrx - wn * nx, wry - wn * ny, wrz - wn * nz, kn, fe, r_star, mu_r, eta_r,
+        inertia[4], dt,
+    )
+    return rx, ry, rz, -rx, -ry, -rz
 
 
 def interaction_table(
