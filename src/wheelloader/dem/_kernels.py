@@ -232,17 +232,22 @@ def _contact_block(X, Y, nct, dt):
 
 
 @njit(fastmath=_FASTMATH, cache=True)
-def _gather_block(
-    pos, vel, omg, rad, mat, meff, ieff, off, nb_j, ht, periodic, length, inv_length,
-    t_estar, t_gstar, t_mus, t_cn, t_gt, t_mucdt, X, I, i, k, row_stop,
-):
+def _gather_block(sph, nl, dom, tab, fac, X, I, i, k, row_stop):
     """Gather up to PAIR_BLOCK pairs in contact from row i, slot k on; reset the others' history.
+
+    Containers of :mod:`wheelloader.dem.state` as in :func:`pair_forces`; ``X``/``I`` the
+    thread's input and index scratch columns.
 
     Two passes, neither with a branch on the (unpredictable) contact test: the first sorts
     the listed pairs into contacts and non-contacts by writing each to both lists and
     advancing one; the second gathers the contacts' data. Returns ``(count, i, k)``: the
     contacts gathered and where the next block starts.
     """
+    pos, vel, omg, rad, mat, meff, ieff = sph.pos, sph.vel, sph.omg, sph.rad, sph.mat, sph.meff, sph.ieff
+    off, nb_j, ht = nl.off, nl.j, nl.ht
+    periodic, length, inv_length = dom.periodic, dom.length, dom.inv_length
+    t_estar, t_gstar, t_mus = tab.e_star, tab.g_star, tab.mu_s
+    t_cn, t_gt, t_mucdt = fac.c_n, fac.ratio_t, fac.mu_cdt
     px = periodic[0]
     py = periodic[1]
     pz = periodic[2]
@@ -368,12 +373,10 @@ def pair_forces(sph, nl, dom, tab, fac, dt, work, T, scr):
     ``touched[t]`` the lowest and highest sphere index its buffer received (spatially sorted
     spheres keep that range near the thread's rows), so ``finish_forces`` reads only there.
     """
-    pos, vel, omg, rad, mat, meff, ieff = sph.pos, sph.vel, sph.omg, sph.rad, sph.mat, sph.meff, sph.ieff
-    off, nb_j, ht, hr = nl.off, nl.j, nl.ht, nl.hr
-    periodic, length, inv_length = dom.periodic, dom.length, dom.inv_length
-    t_estar, t_gstar, t_mus = tab.e_star, tab.g_star, tab.mu_s
+    mat = sph.mat
+    off, ht, hr = nl.off, nl.ht, nl.hr
     t_mur, t_etar, t_model = tab.mu_r, tab.eta_r, tab.model
-    t_cn, t_gt, t_mucdt, t_other, any_other = fac
+    t_other, any_other = fac.other, fac.any_other
     fbuf, tbuf, bounds = work.fbuf, work.tbuf, work.bounds
     xs, ys, idx, touched = scr
     for t in prange(T):
@@ -388,10 +391,7 @@ def pair_forces(sph, nl, dom, tab, fac, dt, work, T, scr):
         lo = np.uint64(fb.shape[0])
         hi = np.uint64(0)
         while i < row_stop:
-            nct, i, k = _gather_block(
-                pos, vel, omg, rad, mat, meff, ieff, off, nb_j, ht, periodic, length, inv_length,
-                t_estar, t_gstar, t_mus, t_cn, t_gt, t_mucdt, X, I, i, k, row_stop,
-            )
+            nct, i, k = _gather_block(sph, nl, dom, tab, fac, X, I, i, k, row_stop)
             _contact_block(X, Y, nct, dt)
             for c0 in range(nct):
                 c = np.uint64(c0)
