@@ -53,7 +53,15 @@ The two constant-torque models are guarded against flipping the spin in one step
 a torque never exceeds what brings the (relative) spin to zero in that step.
 
 The kernels are small ``@njit(inline="always")`` functions on scalars and 3-vectors
-so the time-step loop compiles them into one body without calls.
+so the time-step loop compiles them into one body without calls. They are composed as
+LAMMPS' ``pair_style granular`` composes its sub-models (LAMMPS documentation,
+"pair_style granular": ``hertz/material`` normal, ``mindlin`` tangential, ``sds``/``epsd``-like
+rolling): :func:`normal_hertz` (normal), :func:`tangential_mindlin` (tangential, with history
+and Coulomb cap), both composed by :func:`hertz_mindlin_law`, and the one rolling dispatch
+:func:`rolling_torque` over :func:`rolling_torque_constant` (EDEM standard, EDEM Theory
+Reference Guide), :func:`rolling_torque_cdt` and :func:`rolling_torque_epsd` (Ai et al.,
+Powder Technol. 206 (2011) 269-282). The pair, plane and mesh paths of the kernels all call
+these; none writes a contact law of its own.
 """
 
 from __future__ import annotations
@@ -468,6 +476,54 @@ def rolling_torque_epsd(hist, nx, ny, nz, wrx, wry, wrz, k_n, fn_elastic, r_star
     return tx, ty, tz
 
 
+
+@njit(inline="always", cache=True)
+def rolling_torque(roll, n, w_i, w_j, lever, inertia, r_star, fn, fe, kn, hist, at, dt):
+    """Rolling sub-model dispatch: the torques on i and on j [N m] of the contact's rolling model.
+
+    The one place where the rolling model is chosen, for the pair, plane and mesh paths
+    (as LAMMPS' ``pair_style granular`` picks its rolling sub-model): EDEM standard
+    (:func:`rolling_torque_constant` on each sphere's own spin, EDEM Theory Reference Guide),
+    CDT (:func:`rolling_torque_cdt`) or epsd (:func:`rolling_torque_epsd`), Ai et al.,
+    Powder Technol. 206 (2011) 269-282, types A and C.
+
+    ``roll`` = (model code, mu_r, eta_r); ``n`` the unit normal from j to i; ``w_i``, ``w_j``
+    the angular velocities [rad/s] (j a wall: the wall's); ``lever`` = (a_i, a_j) [m], the
+    contact radii of EDEM standard; ``inertia`` = (I_i, I_j, I_num, I_den, I_r) [kg m^2]: the
+    inertias that cap the EDEM torques, the reduced inertia I_num / I_den that caps the CDT
+    torque and the epsd rolling inertia; ``r_star`` R* [m]; ``fn``, ``fe`` [N] and ``kn``
+    [N/m] from :func:`normal_hertz`; ``hist[at]`` (3,) the epsd spring torque, updated in
+    place (indexed here, so no view is made for the other models). Returns
+    ``(tix, tiy, tiz, tjx, tjy, tjz)``; a wall's part (j) is not used. Callers apply it only
+    where mu_r > 0; the vectorised pair and plane blocks evaluate the CDT branch themselves
+    (:func:`rolling_torque_cdt` with mu_r masked to 0 for the other models, branch-free) and
+    call this for the other models.
+    """
+    model, mu_r, eta_r = roll
+    nx, ny, nz = n
+    wix, wiy, wiz = w_i
+    wjx, wjy, wjz = w_j
+    if model == ROLL_EDEM_STANDARD:
+        # each sphere's own spin and lever arm (EDEM "standard rolling friction")
+        tix, tiy, tiz = rolling_torque_constant(wix, wiy, wiz, mu_r * abs(fn) * lever[0], inertia[0], dt)
+        tjx, tjy, tjz = rolling_torque_constant(wjx, wjy, wjz, mu_r * abs(fn) * lever[1], inertia[1], dt)
+        return tix, tiy, tiz, tjx, tjy, tjz
+    wrx = wix - wjx
+    wry = wiy - wjy
+    wrz = wiz - wjz
+    if model == ROLL_CDT:
+        rx, ry, rz = rolling_torque_cdt(
+            wrx, wry, wrz, nx, ny, nz, mu_r * fe * r_star, inertia[2], inertia[3], dt
+        )
+        return rx, ry, rz, -rx, -ry, -rz
+    wn = wrx * nx + wry * ny + wrz * nz
+    rx, ry, rz = rolling_torque_epsd(
+        hist[at], nx, ny, nz, wrx - wn * nx, wry - wn * ny, wrz - wn * nz, kn, fe, r_star, mu_r, eta_r,
+        inertia[4], dt,
+    )
+    return rx, ry, rz, -rx, -ry, -rz
+
+
 def interaction_table(
     materials: list[Material], interactions: dict[tuple[int, int], Interaction]
 ) -> dict[str, np.ndarray]:
@@ -515,23 +571,22 @@ def damping_prefactors(beta, e_star, g_star):
     return -2.0 * _SQRT_5_6 * beta * np.sqrt(2.0 * e_star), np.sqrt(4.0 * g_star / e_star)
 
 
+# The contact law is composed of sub-models in the way LAMMPS' ``pair_style granular`` composes
+# its ``hertz/material`` normal, ``mindlin`` tangential and ``sds``/``epsd``-like rolling
+# sub-models (LAMMPS documentation, "pair_style granular"): each is a small inlined function
+# on scalars, written once and called by the pair, plane and mesh paths of the kernels.
 @njit(inline="always", cache=True)
-def hertz_mindlin_law(
-    nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_star, m_star, c_n, ratio_t, mu_s, hx, hy, hz, dt
-):
-    """Normal plus tangential Hertz-Mindlin force on i, without branches (the kernels' form).
+def normal_hertz(nx, ny, nz, vrx, vry, vrz, overlap, e_star, r_star, m_star, c_n):
+    """Normal sub-model: Hertz spring with the EDEM / LIGGGHTS viscous damping (EDEM Theory
+    Reference Guide, "Hertz-Mindlin (no slip)"), branch-free.
 
-    The Hertz normal force with viscous damping, then the Mindlin spring with history: one root
-    sqrt(R* d) gives S_n = 2 E* sqrt(R* d) and S_t = 8 G* sqrt(R* d), one more the damping
-    (``c_n``, ``ratio_t`` from :func:`damping_prefactors`). The stored tangential
-    displacement ``h`` [m] is incremented by v_t dt and projected onto the tangent plane;
-    when |F_t| exceeds mu_s |F_n| the force is scaled back to the Coulomb limit (no
-    damping) and ``h`` with it. Branch-free, so a loop over contacts vectorises.
+    S_n = 2 E* sqrt(R* d), the elastic force F_e = 2/3 S_n d = 4/3 E* sqrt(R*) d^1.5 and the
+    damping gamma_n = ``c_n`` sqrt(sqrt(R* d) m*) (``c_n`` from :func:`damping_prefactors`);
     ``vr`` is the contact-point relative velocity (i minus j) [m/s], ``n`` the unit normal
-    from j to i, ``overlap`` d [m]. Returns ``(fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx,
-    hy, hz)``: total force on i and its tangential part [N], the normal force (unclipped,
-    as LIGGGHTS 3.8), the elastic normal force k_n d [N], k_n = S_n 2/3 [N/m], the new
-    tangential displacement [m].
+    from j to i, ``overlap`` d [m]. Returns ``(fn, fe, kn, vn, root, gamma_n)``: the normal
+    force F_e - gamma_n v_n [N] (unclipped, as LIGGGHTS 3.8), F_e [N], k_n = 2/3 S_n [N/m],
+    the normal relative velocity [m/s], sqrt(R* d) [m] and gamma_n [kg/s], the last two for
+    the tangential sub-model.
     """
     root = math.sqrt(r_star * overlap)
     s_n = 2.0 * e_star * root
@@ -539,6 +594,23 @@ def hertz_mindlin_law(
     gamma_n = c_n * math.sqrt(root * m_star)
     vn = vrx * nx + vry * ny + vrz * nz
     fn = fe - gamma_n * vn
+    return fn, fe, (2.0 / 3.0) * s_n, vn, root, gamma_n
+
+
+@njit(inline="always", cache=True)
+def tangential_mindlin(
+    nx, ny, nz, vrx, vry, vrz, vn, root, gamma_n, fn, g_star, ratio_t, mu_s, hx, hy, hz, dt
+):
+    """Tangential sub-model: Mindlin (no slip) spring on the stored displacement with a Coulomb
+    cap, LIGGGHTS 3.8 ``tangential history`` exactly, branch-free.
+
+    The stored tangential displacement ``h`` [m] is incremented by v_t dt and projected onto
+    the tangent plane; S_t = 8 G* sqrt(R* d) (``root`` = sqrt(R* d) and ``gamma_n`` from
+    :func:`normal_hertz`, damping gamma_n ``ratio_t``). When |F_t| exceeds mu_s |F_n| the
+    spring force is scaled back to the Coulomb limit (no damping) and ``h`` with it.
+    Returns ``(ftx, fty, ftz, hx, hy, hz)``: the tangential force on i [N] and the new
+    displacement [m].
+    """
     vtx = vrx - vn * nx
     vty = vry - vn * ny
     vtz = vrz - vn * nz
@@ -565,6 +637,28 @@ def hertz_mindlin_law(
     hx *= ratio
     hy *= ratio
     hz *= ratio
-    return (
-        fn * nx + ftx, fn * ny + fty, fn * nz + ftz, ftx, fty, ftz, fn, fe, (2.0 / 3.0) * s_n, hx, hy, hz
+    return ftx, fty, ftz, hx, hy, hz
+
+
+@njit(inline="always", cache=True)
+def hertz_mindlin_law(
+    nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_star, m_star, c_n, ratio_t, mu_s, hx, hy, hz, dt
+):
+    """Normal plus tangential Hertz-Mindlin force on i, without branches (the kernels' form).
+
+    The composition of :func:`normal_hertz` and :func:`tangential_mindlin`: one root
+    sqrt(R* d) gives S_n = 2 E* sqrt(R* d) and S_t = 8 G* sqrt(R* d), one more the damping
+    (``c_n``, ``ratio_t`` from :func:`damping_prefactors`). Branch-free, so a loop over
+    contacts vectorises. ``vr`` is the contact-point relative velocity (i minus j) [m/s],
+    ``n`` the unit normal from j to i, ``overlap`` d [m], ``h`` the stored tangential
+    displacement [m]. Returns ``(fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz)``: total
+    force on i and its tangential part [N], the normal force (unclipped, as LIGGGHTS 3.8),
+    the elastic normal force k_n d [N], k_n = S_n 2/3 [N/m], the new tangential displacement [m].
+    """
+    fn, fe, kn, vn, root, gamma_n = normal_hertz(
+        nx, ny, nz, vrx, vry, vrz, overlap, e_star, r_star, m_star, c_n
     )
+    ftx, fty, ftz, hx, hy, hz = tangential_mindlin(
+        nx, ny, nz, vrx, vry, vrz, vn, root, gamma_n, fn, g_star, ratio_t, mu_s, hx, hy, hz, dt
+    )
+    return fn * nx + ftx, fn * ny + fty, fn * nz + ftz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz
