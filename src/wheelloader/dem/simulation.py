@@ -22,7 +22,7 @@ import numpy as np
 from ..constants import GRAVITY
 from ..errors import InputError, SimulationError
 from . import _kernels as K
-from . import checkpoint, diagnostics, particles
+from . import checkpoint, diagnostics, integrator, particles
 from . import walls as _walls
 from ._inputs import vec3 as _vec3
 from .checkpoint import CHECKPOINT_FORMAT  # noqa: F401 - old import path
@@ -38,19 +38,6 @@ from .diagnostics import SettleStatus
 from .integrator import MESH_WINDOW_STEPS, PoseWindow, tabulate_poses
 from .particles import ParticleView, SphereView
 from .reporters import ProgressReporter, Reporter, write_snapshot
-from .state import (
-    Bodies,
-    Meshes,
-    MeshScratch,
-    MeshSlots,
-    NeighbourList,
-    PairTables,
-    Planes,
-    RunControl,
-    Sensors,
-    Spheres,
-    Work,
-)
 from .walls import ForceHistory, Plane, Wall
 
 __all__ = ["Box", "Plane", "ForceHistory", "Simulation"]
@@ -411,57 +398,7 @@ class Simulation:
         self._resize_walls()
         return wall
 
-    def _mesh_kernel_args(self, nsteps: int, dt: float, T: int) -> tuple[Meshes, MeshSlots, MeshScratch]:
-        """Mesh geometry, per-step poses/velocities of this chunk, contact slots and scratch arrays."""
-        from .mesh import MAX_MESH_CONTACTS as KS
-
-        M = len(self.meshes)
-        if self._mesh_geom is None or self._mesh_geom["tri_mesh"].shape[0] != sum(
-            m.n_triangles for m in self.meshes
-        ):
-            if M:
-                tris = np.ascontiguousarray(np.concatenate([m.vertices[m.faces] for m in self.meshes]))
-                tri_mesh = np.concatenate(
-                    [np.full(m.n_triangles, k, dtype=np.int64) for k, m in enumerate(self.meshes)]
-                )
-            else:
-                tris, tri_mesh = np.zeros((0, 3, 3)), np.zeros(0, dtype=np.int64)
-            self._mesh_geom = {
-                "tris_body": tris,
-                "tri_mesh": tri_mesh,
-                "tris_world": np.zeros_like(tris),
-                "tris_cand": np.zeros_like(tris),
-            }
-            self._flags[K.F_MESH_POSED] = 0
-            self._flags[K.F_MESH_REBUILD] = 1
-        g = self._mesh_geom
-        if M:
-            win = self._mesh_poses(nsteps, dt)
-            rows = slice(self.step_count - win.first, self.step_count - win.first + nsteps)
-            pose, vel, ref = win.pose[rows], win.vel[rows], win.ref[rows]
-        else:
-            pose, vel, ref = np.zeros((0, 0, 7)), np.zeros((0, 0, 6)), np.zeros((0, 0, 3))
-        moving = np.array([m.motion is not None for m in self.meshes], dtype=np.bool_)
-        n = self._s["uid"].shape[0]
-        mc = self._mc if M else self._empty_mesh_slots(0)
-        if self._cand_off.shape[0] != n + 1:
-            self._cand_off = np.zeros(n + 1, dtype=np.int64)
-            self._flags[K.F_MESH_REBUILD] = 1
-        TT = T if M else 0
-        meshes = Meshes(
-            tris_body=g["tris_body"], tri_mesh=g["tri_mesh"], tris_world=g["tris_world"],
-            tris_cand=g["tris_cand"], pose=pose, vel=vel, ref=ref, moving=moving,
-            mat=np.array([self._material_index(m.material) for m in self.meshes], dtype=np.int64),
-            any_moving=bool(moving.any()), cand_off=self._cand_off, cand_tri=self._cand_tri,
-        )
-        slots = MeshSlots(mesh=mc["mesh"], normal=mc["normal"], valid=mc["valid"], ht=mc["ht"], hr=mc["hr"])
-        scratch = MeshScratch(
-            point=np.zeros((TT, KS, 3)), normal=np.zeros((TT, KS, 3)), overlap=np.zeros((TT, KS)),
-            mesh=np.zeros((TT, KS), dtype=np.int64), tri=np.zeros((TT, KS), dtype=np.int64),
-            map=np.zeros((TT, KS), dtype=np.int64), ht=np.zeros((TT, KS, 3)), hr=np.zeros((TT, KS, 3)),
-            count=np.zeros(max(TT, 1), dtype=np.int64),
-        )
-        return meshes, slots, scratch
+    _mesh_kernel_args = integrator.mesh_containers
 
     @property
     def walls(self) -> list[Wall]:
@@ -625,94 +562,9 @@ class Simulation:
                 break
         return done
 
-    def _run_window(self, nsteps: int, dt: float) -> tuple[int, int]:
-        """One call of the compiled loop: (steps done, status)."""
-        self._ensure_buffers()
-        tab = self._get_tables()
-        s, b, a, sp = self._s, self._b, self._list, self._spare
-        T = self._effective_threads()
-        n_samples_max = nsteps // self.sensor_every + 2
-        W = len(self.walls)
-        samples = np.zeros((n_samples_max, W, 6))
-        sample_step = np.zeros(n_samples_max, dtype=np.int64)
-        err_out = np.zeros(3, dtype=np.int64)
-        P = len(self.planes)
-        if P:
-            p_point = np.ascontiguousarray([p.point for p in self.planes])
-            p_normal = np.ascontiguousarray([p.normal for p in self.planes])
-            p_ref = np.ascontiguousarray([p.reference_point for p in self.planes])
-        else:
-            p_point = p_normal = p_ref = np.zeros((0, 3))
-        p_mat = np.array([self._material_index(p.material) for p in self.planes], dtype=np.int64)
-        p_hr = self._p_hr if self._use_hr else self._p_ht
-        wall_part = np.zeros((T, W, 6))
-        b_start = self._body_start()
-        meshes, slots, scratch = self._mesh_kernel_args(nsteps, dt, T)
-        ctl = RunControl(
-            nsteps=nsteps, step0=self.step_count, dt=dt, gravity=self.gravity, lo=self.domain.lo,
-            hi=self.domain.hi, periodic=np.array(self.domain.periodic), skin=self._skin(), threads=T,
-            rigid=self._rigid, use_hr=self._use_hr, flags=self._flags, err_out=err_out,
-        )
-        spheres = Spheres(
-            pos=s["pos"], vel=s["vel"], omg=s["omg"], force=s["force"], torque=s["torque"], ref=s["ref"],
-            rad=s["rad"], mat=s["mat"], uid=s["uid"], body=s["body"], meff=s["meff"], ieff=s["ieff"],
-            invm=s["invm"], invI=s["invI"], off=s["off"],
-        )
-        bodies = Bodies(
-            pos=b["pos"], vel=b["vel"], L=b["L"], q=b["q"], omg=b["omg"], force=b["force"],
-            torque=b["torque"], invm=b["invm"], invI=b["invI"], start=b_start,
-        )
-        tables = PairTables(
-            e_star=tab["e_star"], g_star=tab["g_star"], beta=tab["beta"], mu_s=tab["mu_s"],
-            mu_r=tab["mu_r"], eta_r=tab["eta_r"], model=tab["model"],
-        )
-        planes = Planes(
-            point=p_point, normal=p_normal, mat=p_mat, ref=p_ref, ht=self._p_ht, hr=p_hr, flag=self._p_flag
-        )
-        work = Work(row_of_uid=self._row_of_uid, bounds=self._bounds, fbuf=self._fbuf, tbuf=self._tbuf)
-        sensors = Sensors(
-            wall_part=wall_part, wall_last=self._wall_last, wall_acc=self._wall_acc, every=self.sensor_every,
-            samples=samples, sample_step=sample_step,
-        )
-        prev_threads = numba.get_num_threads()
-        # T is the number of work chunks (it fixes the summation order, hence the results);
-        # the OS threads running them are capped at what numba has (e.g. under taskset)
-        numba.set_num_threads(min(T, numba.config.NUMBA_NUM_THREADS))
-        try:
-            out = K.run_chunk(
-                ctl, spheres, bodies, tables, planes, self._neighbour_list(a), self._neighbour_list(sp), work,
-                sensors, meshes, slots, scratch,
-            )
-        finally:
-            numba.set_num_threads(prev_threads)
-        status, done, ns = out.status, out.steps_done, out.n_samples
-        new_a, new_b = out.current._asdict(), out.spare._asdict()
-        if not self._use_hr:
-            new_a["hr"] = np.zeros((0, 3))
-            new_b["hr"] = np.zeros((0, 3))
-        self._list, self._spare = new_a, new_b
-        self._cand_off, self._cand_tri = out.cand_off, out.cand_tri
-        self._mesh_contacts = int(scratch.count.sum()) if self.meshes else 0
-        self.step_count += done
-        # wall sensors
-        for w, wall in enumerate(self.walls):
-            wall.force = self._wall_last[w, :3].copy()
-            wall.torque = self._wall_last[w, 3:].copy()
-            if ns:
-                times = self._t_ref + (sample_step[:ns] - self._step_ref) * dt
-                wall.history.record(times, samples[:ns, w, :3], samples[:ns, w, 3:])
-        if status == K.STATUS_ERROR:
-            self._raise_error(err_out)
-        if status == K.STATUS_HOUSEKEEPING:
-            self._housekeeping()
-        return done, status
+    _run_window = integrator.run_window
 
-    def _neighbour_list(self, d: dict[str, np.ndarray]) -> NeighbourList:
-        """The kernel container of a list dict (``hr`` is ``ht`` when no pair uses epsd)."""
-        return NeighbourList(
-            off=d["off"], j=d["j"], uid=d["uid"], ht=d["ht"], hr=d["hr"] if self._use_hr else d["ht"],
-            row=d["row"],
-        )
+    _neighbour_list = integrator.neighbour_list
 
     def _raise_error(self, err_out: np.ndarray) -> None:
         step, idx, kind = (int(v) for v in err_out)
