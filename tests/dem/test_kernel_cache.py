@@ -1,8 +1,8 @@
 """The kernel cache stamp covers every source the compiled time loop is built from.
 
-Truth: the import graph of ``_kernels`` itself. Numba keys a cached function on its own file
-only, so a kernel module missing from ``_cache._SOURCES`` would let an edited dependency
-run stale compiled code.
+Truth: the import graph of the time loop (``_loop_kernels``) itself. Numba keys a cached
+function on its own file only, so a kernel module missing from ``_cache._SOURCES`` would let
+an edited dependency run stale compiled code.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ def _local_imports(path: Path) -> set[str]:
 
 
 def test_every_module_the_time_loop_compiles_in_is_stamped() -> None:
-    seen, todo = set(), ["_kernels.py"]
+    seen, todo = set(), ["_loop_kernels.py"]
     while todo:
         name = todo.pop()
         if name in seen or not (DEM / name).exists():
@@ -32,8 +32,8 @@ def test_every_module_the_time_loop_compiles_in_is_stamped() -> None:
         seen.add(name)
         todo += sorted(_local_imports(DEM / name))
     compiled = {n for n in seen if "@njit" in (DEM / n).read_text() or n == "state.py"}
-    assert {"_kernels.py", "_mesh_kernels.py", "_contact_kernels.py", "_neighbour_kernels.py",
-            "_integrate_kernels.py", "state.py"} <= compiled
+    assert {"_loop_kernels.py", "_kernels.py", "_mesh_kernels.py", "_contact_kernels.py",
+            "_neighbour_kernels.py", "_integrate_kernels.py", "state.py"} <= compiled
     assert compiled <= set(_cache._SOURCES)
     assert all(any(n.startswith(p.rstrip(".")) for p in _cache._CACHED_MODULES)
                for n in compiled if n.endswith("_kernels.py"))

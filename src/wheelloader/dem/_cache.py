@@ -17,6 +17,7 @@ from pathlib import Path
 _HERE = Path(__file__).resolve().parent
 _SOURCES = (
     "_kernels.py",
+    "_loop_kernels.py",
     "_mesh_kernels.py",
     "_contact_kernels.py",
     "_neighbour_kernels.py",
@@ -27,6 +28,7 @@ _SOURCES = (
 )
 _CACHED_MODULES = (
     "_kernels.",
+    "_loop_kernels.",
     "_mesh_kernels.",
     "_contact_kernels.",
     "_neighbour_kernels.",

@@ -1,7 +1,7 @@
 """Python side of the compiled time loop: the containers of one call and the mesh poses it runs on.
 
 :func:`run_window` builds the :mod:`.state` containers around a simulation's arrays, calls
-:func:`~wheelloader.dem._kernels.run_chunk` once and takes its results back (lists, sensors,
+:func:`~wheelloader.dem._loop_kernels.run_chunk` once and takes its results back (lists, sensors,
 step count); :func:`mesh_containers` gives the mesh part.
 
 A moving mesh's pose, velocity and sensor reference point are tabulated for a bounded
@@ -22,6 +22,7 @@ import numba
 import numpy as np
 
 from . import _kernels as K
+from ._loop_kernels import run_chunk
 from .clump import quat_to_matrix
 from .mesh import MAX_MESH_CONTACTS
 from .state import (
@@ -210,7 +211,7 @@ def run_window(sim: Simulation, nsteps: int, dt: float) -> tuple[int, int]:
     # the OS threads running them are capped at what numba has (e.g. under taskset)
     numba.set_num_threads(min(T, numba.config.NUMBA_NUM_THREADS))
     try:
-        out = K.run_chunk(
+        out = run_chunk(
             ctl, spheres, bodies, tables, planes, sim._neighbour_list(a), sim._neighbour_list(sp), work,
             sensors, meshes, slots, scratch,
         )

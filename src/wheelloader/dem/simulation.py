@@ -3,7 +3,7 @@
 State lives in contiguous numpy arrays in an internal, spatially sorted order; the
 user-facing views (``sim.particles``, ``sim.spheres``) return copies ordered by id.
 ``step(n)`` and ``run(duration)`` call one compiled function that advances many
-steps at once (:func:`wheelloader.dem._kernels.run_chunk`).
+steps at once (:func:`wheelloader.dem._loop_kernels.run_chunk`).
 
 Units: SI throughout (m, s, kg, N, Pa, rad).
 """
