@@ -17,7 +17,7 @@ import typer
 from typer.core import TyperGroup
 
 from . import __version__
-from .commands import bucket, calibrate, dem, empirical, power
+from .commands import bucket, calibrate, dem, empirical, power, shovel
 from .errors import InputError, SimulationError
 
 # (command name, command module, one-line help); explicit imports, so a broken module fails loudly
@@ -26,6 +26,7 @@ COMMAND_GROUPS: list[tuple[str, object, str]] = [
     ("dem", dem, "Discrete-element engine: run and inspect simulations."),
     ("bucket", bucket, "Bucket geometry, Z-bar linkage and the loader catalog."),
     ("calibrate", calibrate, "Calibrate a bulk material from site tests."),
+    ("shovel", shovel, "Shoveling simulation: the bucket driven into a pile (DEM)."),
     ("power", power, "Electric drivetrain: traction, slip and power matching."),
 ]
 

@@ -63,6 +63,7 @@ class ParticleView(_View):
     principal_inertia = _column(
         "inertia", "Principal moments of inertia about the centre of mass [kg m^2] (n,3)."
     )
+    scales = _column("scale", "Size scale factor of each clump relative to its template (n,) [1].")
 
     @property
     def orientations(self) -> np.ndarray:
@@ -188,6 +189,8 @@ def append(sim: Simulation, sph: dict[str, np.ndarray], bod: dict[str, np.ndarra
     sim._flags[K.F_FORCE_REBUILD] = 1
     sim._invalidate_order()
     if sim._dt_user is None:
+        if sim._dt is not None:  # keep the clock: the automatic step may change from here on
+            sim._t_ref, sim._step_ref = sim.time, sim.step_count
         sim._dt = None
     return bod["uid"].copy()
 

@@ -1,0 +1,179 @@
+"""``wheelloader shovel``: build a pile of calibrated material, drive a loader's bucket into it."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import typer
+
+from ..errors import InputError
+from ._common import console, print_json, print_table
+
+app = typer.Typer(help="Shoveling simulation: the bucket driven into a pile (DEM).", no_args_is_help=True)
+
+_MATERIAL = typer.Option(..., "--material", help="Bulk-material YAML (calibrated or not).")
+_PILE = typer.Option(None, "--pile", help="Pile YAML (schema: wheelloader.shovel.PileSpec); "
+                     "options below override its fields.")
+_CLASS = typer.Option("5t", "--class", help="Catalog class: 3t, 5t, 7t, 9t, 12t, 15t or 35t.")
+_SCALE = typer.Option(None, "--scale", help="Coarse-graining factor s of the particle size (1 = as in the file).")
+_SLICE = typer.Option(None, "--slice-width", help="Periodic slice width (m).")
+_FULL = typer.Option(False, "--full-width", help="Whole bucket between side walls instead of a slice.")
+_CACHE = typer.Option(Path(".wheelloader-cache/piles"), "--cache", help="Directory of cached piles.")
+_THREADS = typer.Option(None, "--threads", help="Numba threads (default: all cores).")
+_JSON = typer.Option(False, "--json", help="Print one JSON object (SI units).")
+
+
+def _out_dir(path: Path) -> Path:
+    """Create the output directory, refusing a file, or a place that cannot be written."""
+    if path.exists() and not path.is_dir():
+        raise InputError(field="--out", value=str(path), allowed="a directory (this is a file)")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(field="--out", value=str(path), allowed=f"a directory that can be created ({exc.strerror})") \
+            from None
+    if not os.access(path, os.W_OK):
+        raise InputError(field="--out", value=str(path), allowed="a writable directory")
+    return path
+
+
+def _threads(threads: int | None) -> int | None:
+    if threads is None:
+        return None
+    cores = os.cpu_count() or 1
+    if not 1 <= threads <= cores:
+        raise InputError(field="--threads", value=threads, allowed=f"1 to {cores} (this machine's cores)")
+    return threads
+
+
+def _pile_spec(machine, material, pile_file, scale, slice_width, full_width, height, shape, face_angle, seed):
+    from ..shovel import default_pile_spec, load_pile_spec
+
+    spec = load_pile_spec(pile_file) if pile_file is not None else default_pile_spec(machine, material)
+    updates: dict[str, object] = {}
+    if scale is not None:
+        updates["scale"] = scale
+    if height is not None:
+        updates["height"] = height
+    if shape is not None:
+        updates["shape"] = shape
+    if face_angle is not None:
+        updates["face_angle_deg"] = face_angle
+    if seed is not None:
+        updates["seed"] = seed
+    if full_width and slice_width is not None:
+        raise InputError(field="--slice-width/--full-width", value=(slice_width, True), allowed="give only one")
+    if full_width:
+        updates["slice_width"] = None
+        updates["full_width"] = default_pile_spec(machine, material, full=True).full_width
+    elif slice_width is not None:
+        updates["slice_width"] = slice_width
+        updates["full_width"] = None
+    from ..config import validate_mapping
+    from ..shovel import PileSpec
+
+    return validate_mapping(PileSpec, {**spec.model_dump(), **updates}, source="command line")
+
+
+@app.command()
+def pile(
+    material: Path = _MATERIAL,
+    pile_file: Path | None = _PILE,
+    class_name: str = _CLASS,
+    scale: float | None = _SCALE,
+    slice_width: float | None = _SLICE,
+    full_width: bool = _FULL,
+    height: float | None = typer.Option(None, "--height", help="Pile height (m)."),
+    shape: str | None = typer.Option(None, "--shape", help="heap (face at the repose angle) or bank."),
+    face_angle: float | None = typer.Option(None, "--face-angle", help="Face angle (deg) of a bank."),
+    seed: int | None = typer.Option(None, "--seed", help="Seed of the random packing."),
+    cache: Path = _CACHE,
+    threads: int | None = _THREADS,
+    json_out: bool = _JSON,
+) -> None:
+    """Build (or read from the cache) the pile a class's shovel pass runs in."""
+    from ..bucket import load_class
+    from ..calibration.material import load_bulk_material
+    from ..shovel import build_pile
+
+    machine = load_class(class_name)
+    mat = load_bulk_material(material)
+    spec = _pile_spec(machine, mat, pile_file, scale, slice_width, full_width, height, shape, face_angle, seed)
+    result = build_pile(spec, mat, cache_dir=cache, threads=_threads(threads), progress=not json_out)
+    if json_out:
+        print_json(result.to_dict())
+        return
+    print_table(f"pile for {machine.name} ({'cached' if result.from_cache else 'built'}, key {result.key})",
+                ["quantity", "value"],
+                [["particles / spheres", f"{result.particle_count} / {result.sphere_count}"],
+                 ["height [m]", result.height], ["face angle [deg]", result.face_angle_deg],
+                 ["target face angle [deg]", result.target_face_angle_deg],
+                 ["bulk density [kg/m^3]", result.bulk_density],
+                 ["width [m]", result.width], ["wall time [s]", result.wall_time]])
+    for note in result.notes:
+        console.print(f"note: {note}")
+
+
+@app.command()
+def simulate(
+    material: Path = _MATERIAL,
+    class_name: str = _CLASS,
+    out: Path = typer.Option(..., "--out", help="Output directory."),
+    pile_file: Path | None = _PILE,
+    trajectory: Path | None = typer.Option(None, "--trajectory", help="Measured strokes CSV: time_s, "
+                                           "lift_stroke_m, tilt_stroke_m, travel_m or speed_mps."),
+    slice_width: float | None = _SLICE,
+    full_width: bool = _FULL,
+    scale: float | None = _SCALE,
+    speed: float | None = typer.Option(None, "--speed", help="Standard pass: drive-in speed (m/s)."),
+    insertion_depth: float | None = typer.Option(None, "--insertion-depth",
+                                                 help="Standard pass: insertion depth (m); default k L1."),
+    vtk: bool = typer.Option(True, "--vtk/--no-vtk", help="Write ParaView frames under OUT/vtk."),
+    engine: str = typer.Option("wheelloader", "--engine", help="wheelloader or liggghts."),
+    ranks: int = typer.Option(2, "--ranks", help="MPI ranks for --engine liggghts."),
+    cache: Path = _CACHE,
+    threads: int | None = _THREADS,
+    json_out: bool = _JSON,
+) -> None:
+    """Drive the class's bucket into the pile: shovel force, payload, cylinder pressures."""
+    from ..bucket import load_class
+    from ..calibration.material import load_bulk_material
+    from ..shovel import PassSpec, build_pile, read_trajectory
+    from ..shovel import simulate as run_pass
+    from ..shovel.output import summary_rows, write_outputs
+
+    machine = load_class(class_name)
+    mat = load_bulk_material(material)
+    spec = _pile_spec(machine, mat, pile_file, scale, slice_width, full_width, None, None, None, None)
+    pass_kw = {}
+    if speed is not None:
+        pass_kw["speed"] = speed
+    if insertion_depth is not None:
+        pass_kw["insertion_depth"] = insertion_depth
+    pass_spec = PassSpec(**pass_kw)
+    traj = read_trajectory(trajectory, machine) if trajectory is not None else None
+    if engine not in ("wheelloader", "liggghts"):
+        raise InputError(field="--engine", value=engine, allowed="wheelloader or liggghts")
+    if ranks < 1:
+        raise InputError(field="--ranks", value=ranks, allowed="at least 1")
+    out = _out_dir(out)
+    n_threads = _threads(threads)
+    pile_result = build_pile(spec, mat, cache_dir=cache, threads=n_threads, progress=not json_out)
+    if engine == "liggghts":
+        from ..shovel.reference import simulate_liggghts
+
+        result = simulate_liggghts(machine, pile_result, traj, pass_spec=pass_spec, work_dir=out / "liggghts",
+                                   ranks=ranks)
+    else:
+        result = run_pass(machine, pile_result, traj, pass_spec=pass_spec, vtk_dir=out / "vtk" if vtk else None,
+                          threads=n_threads, progress=not json_out)
+    paths = write_outputs(result, out)
+    if json_out:
+        print_json({**result.summary.to_dict(), "files": paths})
+        return
+    print_table(f"shovel pass: {machine.name}, {result.summary.mode} mode, scale {result.summary.scale:g}",
+                ["quantity", "value"], summary_rows(result))
+    for note in result.summary.notes:
+        console.print(f"note: {note}")
+    console.print(f"files in {out}")

@@ -1,0 +1,33 @@
+"""Shoveling simulation: a loader's bucket driven into a pile of calibrated material (DEM).
+
+The capability of PAPER sections 4-5 (the force on the bucket while shoveling, from the
+DEM): :func:`build_pile` makes a settled pile of a :class:`~wheelloader.calibration.BulkMaterial`
+(periodic slice or full width, coarse-grained by a factor s), :func:`standard_pass` or
+:func:`read_trajectory` give the loader's path (vehicle travel and cylinder strokes),
+:func:`simulate` drives the bucket mesh on it through the pile and returns a
+:class:`ShovelResult` (shovel force, vertical force, hinge torque, payload, fill factor,
+lift- and tilt-cylinder forces and pressures over time, and their peaks);
+:func:`~wheelloader.shovel.output.write_outputs` writes the tables, plots and JSON.
+
+    from wheelloader import shovel
+    from wheelloader.bucket import load_class
+    from wheelloader.calibration.material import load_bulk_material
+    machine, ore = load_class("5t"), load_bulk_material("examples/materials/ore.yaml")
+    pile = shovel.build_pile(shovel.default_pile_spec(machine, ore), ore, cache_dir="piles")
+    result = shovel.simulate(machine, pile)            # the standard S1 pass, slice mode
+    result.summary.peak_shovel_force_N
+
+Units: SI throughout (N, m, s, kg, Pa).
+"""
+
+from __future__ import annotations
+
+from .path import BucketPath, PassSpec, Trajectory, bucket_path, read_trajectory, standard_pass
+from .pile import Pile, PileSpec, build_pile, default_pile_spec, load_pile_spec
+from .simulate import SERIES_COLUMNS, ShovelResult, ShovelSummary, simulate
+
+__all__ = [
+    "Pile", "PileSpec", "build_pile", "default_pile_spec", "load_pile_spec",
+    "Trajectory", "PassSpec", "standard_pass", "read_trajectory", "BucketPath", "bucket_path",
+    "ShovelResult", "ShovelSummary", "simulate", "SERIES_COLUMNS",
+]
