@@ -4,7 +4,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT ?= out
 
-.PHONY: demo test test-fast lint install clean api-docs
+.PHONY: demo test test-fast validate lint install clean api-docs
 
 $(STAMP): pyproject.toml scripts/ensure-venv.sh
 	bash scripts/ensure-venv.sh $(VENV)
@@ -19,10 +19,14 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check .
-	$(PY) -m pytest
+	$(PY) -m pytest -m "not validation"
+
+# the long validation runs of the shoveling simulation (blade draft, statics, LIGGGHTS, scale studies)
+validate: $(STAMP)
+	$(PY) -m pytest -m validation
 
 test-fast: $(STAMP)
-	$(PY) -m pytest -m "not slow"
+	$(PY) -m pytest -m "not slow and not validation"
 
 api-docs: $(STAMP)
 	PYTHONPATH=src $(PY) scripts/api_reference.py

@@ -58,14 +58,31 @@ def _plate(height: float = 0.13, width: float = 0.05):
 def _case(times, path, quats, ref=(0.0, 0.025, 0.13), dt=5e-5, **kw):
     v, f = _plate()
     base = dict(
-        positions=[[0.3, 0.02, 0.01], [0.3, 0.04, 0.03]], radii=0.005, density=2500.0,
-        particle_youngs_modulus=5e6, particle_poisson_ratio=0.3,
-        wall_youngs_modulus=1.82e11, wall_poisson_ratio=0.3,
-        restitution_pp=0.5, restitution_pw=0.5, friction_pp=0.5, friction_pw=0.3,
-        rolling_friction_pp=0.1, rolling_friction_pw=0.1,
-        box_lo=(-1.0, -1.0, -1.0), box_hi=(1.0, 1.0, 1.0), periodic=(False, False, False), ground_z=0.0,
-        mesh_vertices=v, mesh_faces=f, motion_times=times, motion_positions=path,
-        motion_quaternions=quats, reference_point=ref, dt=dt, sample_interval=10 * dt,
+        positions=[[0.3, 0.02, 0.01], [0.3, 0.04, 0.03]],
+        radii=0.005,
+        density=2500.0,
+        particle_youngs_modulus=5e6,
+        particle_poisson_ratio=0.3,
+        wall_youngs_modulus=1.82e11,
+        wall_poisson_ratio=0.3,
+        restitution_pp=0.5,
+        restitution_pw=0.5,
+        friction_pp=0.5,
+        friction_pw=0.3,
+        rolling_friction_pp=0.1,
+        rolling_friction_pw=0.1,
+        box_lo=(-1.0, -1.0, -1.0),
+        box_hi=(1.0, 1.0, 1.0),
+        periodic=(False, False, False),
+        ground_z=0.0,
+        mesh_vertices=v,
+        mesh_faces=f,
+        motion_times=times,
+        motion_positions=path,
+        motion_quaternions=quats,
+        reference_point=ref,
+        dt=dt,
+        sample_interval=10 * dt,
     )
     base.update(kw)
     return L.LiggghtsCase(**base)
@@ -123,8 +140,16 @@ def test_segments_end_exactly_on_every_table_pose():
         assert np.abs(_pose_points(case, x, qq) - want).max() <= 16 * k * EPS * x_scale
     # and at a mid-segment time it is the uniform turn about the uniformly moving pin
     seg = segs[3]
-    half = type(seg)(seg.start_step, seg.steps, seg.duration / 2, seg.velocity, seg.origin, seg.axis,
-                     seg.angle / 2, seg.q_start)
+    half = type(seg)(
+        seg.start_step,
+        seg.steps,
+        seg.duration / 2,
+        seg.velocity,
+        seg.origin,
+        seg.axis,
+        seg.angle / 2,
+        seg.q_start,
+    )
     mid = _apply(_pose_points(case, pos[3], q[3]), half, "linear_first")
     x, qq = L.segment_pose(case, t[3] + seg.duration / 2)
     assert np.abs(_pose_points(case, x, qq) - mid).max() <= 64 * EPS * x_scale
@@ -212,13 +237,21 @@ def test_write_case_round_trips_particles_mesh_and_script(tmp_path):
     t = [0.0, 0.05, 0.2]
     pos = [[0.05, 0, 0.015], [0.1, 0, 0.015], [0.12, 0, 0.03]]
     q = [[1.0, 0, 0, 0], [1.0, 0, 0, 0], _rot((0, 1, 0), -0.4)]
-    case = _case(t, pos, q, positions=p, radii=radii, box_lo=(0, 0, -0.01), box_hi=(0.4, 0.05, 0.3),
-                 periodic=(True, True, False))
+    case = _case(
+        t,
+        pos,
+        q,
+        positions=p,
+        radii=radii,
+        box_lo=(0, 0, -0.01),
+        box_hi=(0.4, 0.05, 0.3),
+        periodic=(True, True, False),
+    )
     script = L.write_case(case, tmp_path)
     # particles
     lines = (tmp_path / "data.particles").read_text().splitlines()
     assert f"{n} atoms" in lines and "2 atom types" in lines
-    atoms = np.loadtxt(lines[lines.index("Atoms") + 2:])
+    atoms = np.loadtxt(lines[lines.index("Atoms") + 2 :])
     assert atoms.shape == (n, 7)
     np.testing.assert_array_equal(atoms[:, 0], np.arange(1, n + 1))
     np.testing.assert_array_equal(atoms[:, 1], 1)
@@ -242,8 +275,13 @@ def test_write_case_round_trips_particles_mesh_and_script(tmp_path):
     ref_pt = [float(x) for x in re.search(r"reference_point (\S+) (\S+) (\S+)", s).groups()]
     np.testing.assert_allclose(ref_pt, [0.05, 0.025, 0.145], rtol=1e-15)
     last = s.split("# segment 1")[1]
-    assert last.index("linear") < last.index("rotate") < last.index("run") < last.index("unfix mv_rot") < \
-        last.index("unfix mv_lin")
+    assert (
+        last.index("linear")
+        < last.index("rotate")
+        < last.index("run")
+        < last.index("unfix mv_rot")
+        < last.index("unfix mv_lin")
+    )
     period = float(re.search(r"period (\S+)", last).group(1))
     assert period == pytest.approx(2 * math.pi * 0.15 / 0.4)
     axis = [float(x) for x in re.search(r"axis (\S+) (\S+) (\S+)", last).groups()]
@@ -283,8 +321,10 @@ def _shovel_table():
 
 @pytest.mark.slow
 @pytest.mark.timeout(600)
-@pytest.mark.skipif(shutil.which("liggghts") is None or shutil.which("mpirun") is None,
-                    reason="LIGGGHTS 3.8 not installed (apt-get install -y liggghts openmpi-bin)")
+@pytest.mark.skipif(
+    shutil.which("liggghts") is None or shutil.which("mpirun") is None,
+    reason="LIGGGHTS 3.8 not installed (apt-get install -y liggghts openmpi-bin)",
+)
 def test_plate_through_bed_matches_liggghts(tmp_path):
     steel = dem.demo.steel()
     verts, faces = _plate()
@@ -299,15 +339,31 @@ def test_plate_through_bed_matches_liggghts(tmp_path):
     n = len(bed.radii)
     assert n == 2000
     case = L.LiggghtsCase(
-        positions=bed.positions, radii=bed.radii, density=GLASS.density,
-        particle_youngs_modulus=GLASS.youngs_modulus, particle_poisson_ratio=GLASS.poisson_ratio,
-        wall_youngs_modulus=steel.youngs_modulus, wall_poisson_ratio=steel.poisson_ratio,
-        restitution_pp=PP.restitution, restitution_pw=PW.restitution,
-        friction_pp=PP.static_friction, friction_pw=PW.static_friction,
-        rolling_friction_pp=PP.rolling_friction, rolling_friction_pw=PW.rolling_friction,
-        box_lo=BOX.lo, box_hi=BOX.hi, periodic=BOX.periodic, ground_z=0.0,
-        mesh_vertices=verts, mesh_faces=faces, motion_times=t, motion_positions=pos,
-        motion_quaternions=q, reference_point=PIN, dt=DT, sample_interval=0.005,
+        positions=bed.positions,
+        radii=bed.radii,
+        density=GLASS.density,
+        particle_youngs_modulus=GLASS.youngs_modulus,
+        particle_poisson_ratio=GLASS.poisson_ratio,
+        wall_youngs_modulus=steel.youngs_modulus,
+        wall_poisson_ratio=steel.poisson_ratio,
+        restitution_pp=PP.restitution,
+        restitution_pw=PW.restitution,
+        friction_pp=PP.static_friction,
+        friction_pw=PW.static_friction,
+        rolling_friction_pp=PP.rolling_friction,
+        rolling_friction_pw=PW.rolling_friction,
+        box_lo=BOX.lo,
+        box_hi=BOX.hi,
+        periodic=BOX.periodic,
+        ground_z=0.0,
+        mesh_vertices=verts,
+        mesh_faces=faces,
+        motion_times=t,
+        motion_positions=pos,
+        motion_quaternions=q,
+        reference_point=PIN,
+        dt=DT,
+        sample_interval=0.005,
         gravity=(0.0, 0.0, -dem.demo.GRAVITY),
     )
     # 2. LIGGGHTS on 2 ranks
@@ -318,13 +374,15 @@ def test_plate_through_bed_matches_liggghts(tmp_path):
     # the mesh ends on the table's last pose (dump mesh/stl keeps 6 significant digits)
     v_end, f_end = dem.read_stl(tmp_path / f"mesh_{case.total_steps}.stl")
     want = pos[-1] + verts @ quaternion_to_matrix(q[-1]).T
-    np.testing.assert_allclose(np.sort(v_end[f_end].reshape(-1, 3), axis=0),
-                               np.sort(want[faces].reshape(-1, 3), axis=0), atol=2e-6)
+    np.testing.assert_allclose(
+        np.sort(v_end[f_end].reshape(-1, 3), axis=0), np.sort(want[faces].reshape(-1, 3), axis=0), atol=2e-6
+    )
     # 3. our engine, same bed at rest, same path (segment_pose), same sampling
     ours = _sim(steel, sensor_every=case.sample_every)
     ours.add_spheres(bed.positions, bed.radii, GLASS)
-    motion = dem.PrescribedMotion.from_callable(lambda tt: L.segment_pose(case, tt),
-                                                velocity_func=lambda tt: L.segment_velocity(case, tt))
+    motion = dem.PrescribedMotion.from_callable(
+        lambda tt: L.segment_pose(case, tt), velocity_func=lambda tt: L.segment_velocity(case, tt)
+    )
     wall = ours.add_mesh(verts, faces, steel, name="plate", motion=motion, reference_point=PIN)
     ours.step(10)  # compile outside the timing
     wall.history.clear()
@@ -343,12 +401,18 @@ def test_plate_through_bed_matches_liggghts(tmp_path):
     fl, fo = mean(lig["time_s"], lig["force_N"], push), mean(h_t, h_f, push)
     ml, mo = mean(lig["time_s"], lig["torque_Nm"], push), mean(h_t, h_m, push)
     cl, co = mean(lig["time_s"], lig["torque_Nm"], curl), mean(h_t, h_m, curl)
-    print(f"\nmean push force x [N]: LIGGGHTS {fl[0]:.3f}, ours {fo[0]:.3f} ({fo[0] / fl[0] - 1:+.1%}); "
-          f"z: {fl[2]:.3f} vs {fo[2]:.3f}")
-    print(f"mean push torque y about pin [N m]: LIGGGHTS {ml[1]:.4f}, ours {mo[1]:.4f}; "
-          f"curl: {cl[1]:.4f} vs {co[1]:.4f}")
-    print(f"particle-steps/s: LIGGGHTS (2 ranks) {lig['particle_steps_per_s']:.3g}, "
-          f"ours (2 threads) {our_rate:.3g}")
+    print(
+        f"\nmean push force x [N]: LIGGGHTS {fl[0]:.3f}, ours {fo[0]:.3f} ({fo[0] / fl[0] - 1:+.1%}); "
+        f"z: {fl[2]:.3f} vs {fo[2]:.3f}"
+    )
+    print(
+        f"mean push torque y about pin [N m]: LIGGGHTS {ml[1]:.4f}, ours {mo[1]:.4f}; "
+        f"curl: {cl[1]:.4f} vs {co[1]:.4f}"
+    )
+    print(
+        f"particle-steps/s: LIGGGHTS (2 ranks) {lig['particle_steps_per_s']:.3g}, "
+        f"ours (2 threads) {our_rate:.3g}"
+    )
     assert fl[0] < -1.0  # the bed resists the push (force on the plate along -x)
     assert fo[0] == pytest.approx(fl[0], rel=0.15)
     # the torque about the pin follows from the same contacts: same sign and size

@@ -71,7 +71,9 @@ def test_slice_mesh_has_the_section_area_times_width(machine):
     area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1).sum()
     sec = b._section
     length = sum(np.linalg.norm(np.diff(sec[k], axis=0), axis=1).sum() for k in ("inner", "outer"))
-    rims = np.linalg.norm(sec["inner"][0] - sec["outer"][0]) + np.linalg.norm(sec["inner"][-1] - sec["outer"][-1])
+    rims = np.linalg.norm(sec["inner"][0] - sec["outer"][0]) + np.linalg.norm(
+        sec["inner"][-1] - sec["outer"][-1]
+    )
     assert area == pytest.approx((length + rims) * 0.4, rel=1e-9)
 
 
@@ -94,7 +96,9 @@ def _write(tmp_path, text):
 
 
 def test_trajectory_with_time_not_increasing_is_refused(tmp_path, machine):
-    p = _write(tmp_path, "time_s,travel_m,lift_stroke_m,tilt_stroke_m\n0,0,0,0.2\n0.5,0.1,0,0.2\n0.4,0.2,0,0.2\n")
+    p = _write(
+        tmp_path, "time_s,travel_m,lift_stroke_m,tilt_stroke_m\n0,0,0,0.2\n0.5,0.1,0,0.2\n0.4,0.2,0,0.2\n"
+    )
     with pytest.raises(InputError, match="time_s"):
         read_trajectory(p, machine)
 

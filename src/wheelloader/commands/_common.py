@@ -8,6 +8,7 @@ from typing import Any
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from ..results import to_jsonable
@@ -24,9 +25,9 @@ def print_json(data: Any) -> None:
 
 def print_table(title: str, headers: Sequence[str], rows: Iterable[Sequence[Any]]) -> None:
     """Print a human-readable rich table."""
-    table = Table(title=title)
+    table = Table(title=escape(title))
     for h in headers:
-        table.add_column(h)
-    for row in rows:
-        table.add_row(*[f"{v:.4g}" if isinstance(v, float) else str(v) for v in row])
+        table.add_column(escape(h))
+    for row in rows:  # escaped: units in square brackets ([kN], [m]) are not rich markup
+        table.add_row(*[escape(f"{v:.4g}" if isinstance(v, float) else str(v)) for v in row])
     console.print(table)

@@ -13,10 +13,13 @@ from ._common import console, print_json, print_table
 app = typer.Typer(help="Shoveling simulation: the bucket driven into a pile (DEM).", no_args_is_help=True)
 
 _MATERIAL = typer.Option(..., "--material", help="Bulk-material YAML (calibrated or not).")
-_PILE = typer.Option(None, "--pile", help="Pile YAML (schema: wheelloader.shovel.PileSpec); "
-                     "options below override its fields.")
+_PILE = typer.Option(
+    None, "--pile", help="Pile YAML (schema: wheelloader.shovel.PileSpec); options below override its fields."
+)
 _CLASS = typer.Option("5t", "--class", help="Catalog class: 3t, 5t, 7t, 9t, 12t, 15t or 35t.")
-_SCALE = typer.Option(None, "--scale", help="Coarse-graining factor s of the particle size (1 = as in the file).")
+_SCALE = typer.Option(
+    None, "--scale", help="Coarse-graining factor s of the particle size (1 = as in the file)."
+)
 _SLICE = typer.Option(None, "--slice-width", help="Periodic slice width (m).")
 _FULL = typer.Option(False, "--full-width", help="Whole bucket between side walls instead of a slice.")
 _CACHE = typer.Option(Path(".wheelloader-cache/piles"), "--cache", help="Directory of cached piles.")
@@ -31,8 +34,9 @@ def _out_dir(path: Path) -> Path:
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError(field="--out", value=str(path), allowed=f"a directory that can be created ({exc.strerror})") \
-            from None
+        raise InputError(
+            field="--out", value=str(path), allowed=f"a directory that can be created ({exc.strerror})"
+        ) from None
     if not os.access(path, os.W_OK):
         raise InputError(field="--out", value=str(path), allowed="a writable directory")
     return path
@@ -63,7 +67,9 @@ def _pile_spec(machine, material, pile_file, scale, slice_width, full_width, hei
     if seed is not None:
         updates["seed"] = seed
     if full_width and slice_width is not None:
-        raise InputError(field="--slice-width/--full-width", value=(slice_width, True), allowed="give only one")
+        raise InputError(
+            field="--slice-width/--full-width", value=(slice_width, True), allowed="give only one"
+        )
     if full_width:
         updates["slice_width"] = None
         updates["full_width"] = default_pile_spec(machine, material, full=True).full_width
@@ -99,18 +105,26 @@ def pile(
 
     machine = load_class(class_name)
     mat = load_bulk_material(material)
-    spec = _pile_spec(machine, mat, pile_file, scale, slice_width, full_width, height, shape, face_angle, seed)
+    spec = _pile_spec(
+        machine, mat, pile_file, scale, slice_width, full_width, height, shape, face_angle, seed
+    )
     result = build_pile(spec, mat, cache_dir=cache, threads=_threads(threads), progress=not json_out)
     if json_out:
         print_json(result.to_dict())
         return
-    print_table(f"pile for {machine.name} ({'cached' if result.from_cache else 'built'}, key {result.key})",
-                ["quantity", "value"],
-                [["particles / spheres", f"{result.particle_count} / {result.sphere_count}"],
-                 ["height [m]", result.height], ["face angle [deg]", result.face_angle_deg],
-                 ["target face angle [deg]", result.target_face_angle_deg],
-                 ["bulk density [kg/m^3]", result.bulk_density],
-                 ["width [m]", result.width], ["wall time [s]", result.wall_time]])
+    print_table(
+        f"pile for {machine.name} ({'cached' if result.from_cache else 'built'}, key {result.key})",
+        ["quantity", "value"],
+        [
+            ["particles / spheres", f"{result.particle_count} / {result.sphere_count}"],
+            ["height [m]", result.height],
+            ["face angle [deg]", result.face_angle_deg],
+            ["target face angle [deg]", result.target_face_angle_deg],
+            ["bulk density [kg/m^3]", result.bulk_density],
+            ["width [m]", result.width],
+            ["wall time [s]", result.wall_time],
+        ],
+    )
     for note in result.notes:
         console.print(f"note: {note}")
 
@@ -121,14 +135,24 @@ def simulate(
     class_name: str = _CLASS,
     out: Path = typer.Option(..., "--out", help="Output directory."),
     pile_file: Path | None = _PILE,
-    trajectory: Path | None = typer.Option(None, "--trajectory", help="Measured strokes CSV: time_s, "
-                                           "lift_stroke_m, tilt_stroke_m, travel_m or speed_mps."),
+    trajectory: Path | None = typer.Option(
+        None,
+        "--trajectory",
+        help="Measured strokes CSV: time_s, lift_stroke_m, tilt_stroke_m, travel_m or speed_mps.",
+    ),
     slice_width: float | None = _SLICE,
     full_width: bool = _FULL,
     scale: float | None = _SCALE,
     speed: float | None = typer.Option(None, "--speed", help="Standard pass: drive-in speed (m/s)."),
-    insertion_depth: float | None = typer.Option(None, "--insertion-depth",
-                                                 help="Standard pass: insertion depth (m); default k L1."),
+    insertion_depth: float | None = typer.Option(
+        None, "--insertion-depth", help="Standard pass: insertion depth (m); default k L1."
+    ),
+    bucket_stl: Path | None = typer.Option(
+        None,
+        "--bucket-stl",
+        help="A user's bucket STL (m, body frame: "
+        "origin at the hinge pin, x to the cutting edge); full width only.",
+    ),
     vtk: bool = typer.Option(True, "--vtk/--no-vtk", help="Write ParaView frames under OUT/vtk."),
     engine: str = typer.Option("wheelloader", "--engine", help="wheelloader or liggghts."),
     ranks: int = typer.Option(2, "--ranks", help="MPI ranks for --engine liggghts."),
@@ -157,23 +181,40 @@ def simulate(
         raise InputError(field="--engine", value=engine, allowed="wheelloader or liggghts")
     if ranks < 1:
         raise InputError(field="--ranks", value=ranks, allowed="at least 1")
+    mesh = None
+    if bucket_stl is not None:
+        from ..dem.stl import read_stl
+
+        mesh = read_stl(bucket_stl)
     out = _out_dir(out)
     n_threads = _threads(threads)
     pile_result = build_pile(spec, mat, cache_dir=cache, threads=n_threads, progress=not json_out)
     if engine == "liggghts":
         from ..shovel.reference import simulate_liggghts
 
-        result = simulate_liggghts(machine, pile_result, traj, pass_spec=pass_spec, work_dir=out / "liggghts",
-                                   ranks=ranks)
+        result = simulate_liggghts(
+            machine, pile_result, traj, pass_spec=pass_spec, work_dir=out / "liggghts", ranks=ranks
+        )
     else:
-        result = run_pass(machine, pile_result, traj, pass_spec=pass_spec, vtk_dir=out / "vtk" if vtk else None,
-                          threads=n_threads, progress=not json_out)
+        result = run_pass(
+            machine,
+            pile_result,
+            traj,
+            pass_spec=pass_spec,
+            vtk_dir=out / "vtk" if vtk else None,
+            threads=n_threads,
+            progress=not json_out,
+            bucket_mesh=mesh,
+        )
     paths = write_outputs(result, out)
     if json_out:
         print_json({**result.summary.to_dict(), "files": paths})
         return
-    print_table(f"shovel pass: {machine.name}, {result.summary.mode} mode, scale {result.summary.scale:g}",
-                ["quantity", "value"], summary_rows(result))
+    print_table(
+        f"shovel pass: {machine.name}, {result.summary.mode} mode, scale {result.summary.scale:g}",
+        ["quantity", "value"],
+        summary_rows(result),
+    )
     for note in result.summary.notes:
         console.print(f"note: {note}")
     console.print(f"files in {out}")

@@ -72,6 +72,14 @@ def _dem_mesh_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> Any:
     return mesh_demo_stage(out_dir, quick=quick)
 
 
+def _shovel_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> Any:
+    from ..shovel.demo import demo_stage
+
+    files = results.get("calibration", {}).get("files", {}) or {}
+    material = next((v for v in files.values() if str(v).endswith((".yaml", ".yml"))), None)
+    return demo_stage(out_dir, quick=quick, material_file=material)
+
+
 def _power_stage(out_dir: Path, quick: bool, results: dict[str, Any]) -> Any:
     force = results["empirical"]["predicted_N"]["35t"]
     return drivetrain.demo_stage(out_dir, quick=quick, shovel_force_N=force)
@@ -83,6 +91,7 @@ STAGES: tuple[tuple[str, Callable[[Path, bool, dict[str, Any]], Any]], ...] = (
     ("empirical", lambda d, q, r: empirical_demo.demo_stage(d, quick=q)),
     ("dem", _dem_stage),
     ("dem_mesh", _dem_mesh_stage),
+    ("shovel", _shovel_stage),
     ("power", _power_stage),
 )
 """The stages in order: (name, runner(out_dir, quick, results of the earlier stages))."""

@@ -27,7 +27,19 @@ from .pile import Pile, PileSpec, build_pile, default_pile_spec, load_pile_spec
 from .simulate import SERIES_COLUMNS, ShovelResult, ShovelSummary, simulate
 
 __all__ = [
-    "Pile", "PileSpec", "build_pile", "default_pile_spec", "load_pile_spec",
-    "Trajectory", "PassSpec", "standard_pass", "read_trajectory", "BucketPath", "bucket_path",
-    "ShovelResult", "ShovelSummary", "simulate", "SERIES_COLUMNS",
+    "Pile",
+    "PileSpec",
+    "build_pile",
+    "default_pile_spec",
+    "load_pile_spec",
+    "Trajectory",
+    "PassSpec",
+    "standard_pass",
+    "read_trajectory",
+    "BucketPath",
+    "bucket_path",
+    "ShovelResult",
+    "ShovelSummary",
+    "simulate",
+    "SERIES_COLUMNS",
 ]

@@ -214,6 +214,7 @@ class LiggghtsCase:
     gravity: Any = (0.0, 0.0, -9.81)
     skin: float | None = None
     thermo_every: int = 1000
+    back_wall_x: float | None = None
     _segments: tuple[MotionSegment, ...] = field(default=(), init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -557,6 +558,8 @@ def write_case(case: LiggghtsCase, directory: str | os.PathLike[str]) -> Path:
         s.append(f"fix gravi all gravity {_g(g)} vector {_g(gv[0])} {_g(gv[1])} {_g(gv[2])}")
     if case.ground_z is not None:
         s.append(f"fix ground all wall/gran {contact} primitive type 2 zplane {_g(case.ground_z)}")
+    if case.back_wall_x is not None:
+        s.append(f"fix backwall all wall/gran {contact} primitive type 2 xplane {_g(case.back_wall_x)}")
     s += [
         "",
         "# the bucket; the stress fix's reference point moves with the mesh (the pin)",

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..constants import GRAVITY
 
-__all__ = ["smooth", "payload_mass", "side_plate_load", "plate_points", "peak"]
+__all__ = ["smooth", "payload_mass", "side_plate_load", "plate_points", "peak", "spheres_in_plate"]
 
 
 def smooth(values: np.ndarray, window_samples: int) -> np.ndarray:
@@ -47,8 +47,14 @@ def peak(values: np.ndarray) -> tuple[float, int]:
     return float(values[i]), i
 
 
-def payload_mass(positions: np.ndarray, masses: np.ndarray, hinge: np.ndarray, bucket_angle: float,
-                 polygon: Any, half_width: float | None = None) -> float:
+def payload_mass(
+    positions: np.ndarray,
+    masses: np.ndarray,
+    hinge: np.ndarray,
+    bucket_angle: float,
+    polygon: Any,
+    half_width: float | None = None,
+) -> float:
     """Mass [kg] of the particles whose centre lies inside the bucket's x-z ``polygon``
     (a matplotlib Path in the body frame) at the bucket pose (``hinge`` (3,) [m], angle [rad]);
     ``half_width`` [m] limits |y| for a full-width bucket (None: a periodic slice)."""
@@ -75,10 +81,21 @@ def plate_points(outline: np.ndarray, spacing: float) -> tuple[np.ndarray, float
     return pts[MplPath(outline).contains_points(pts)], spacing * spacing
 
 
-def side_plate_load(points: np.ndarray, area: float, edge: np.ndarray, edge_ds: float,
-                    thickness: float, hinge_x: np.ndarray, hinge_z: np.ndarray, angle: np.ndarray,
-                    surface: Any, bulk_density: float, friction_angle_deg: float, wall_friction: float,
-                    dt: float) -> tuple[np.ndarray, np.ndarray]:
+def side_plate_load(
+    points: np.ndarray,
+    area: float,
+    edge: np.ndarray,
+    edge_ds: float,
+    thickness: float,
+    hinge_x: np.ndarray,
+    hinge_z: np.ndarray,
+    angle: np.ndarray,
+    surface: Any,
+    bulk_density: float,
+    friction_angle_deg: float,
+    wall_friction: float,
+    dt: float,
+) -> tuple[np.ndarray, np.ndarray]:
     """Load of the two side plates (see the module doc) over time.
 
     ``points`` (k,2) body-frame plate cells of ``area`` [m^2]; ``edge`` (e,2) body-frame points
@@ -98,23 +115,43 @@ def side_plate_load(points: np.ndarray, area: float, edge: np.ndarray, edge_ds: 
 
     def world(pts: np.ndarray, i: int) -> np.ndarray:
         c, s = math.cos(angle[i]), math.sin(angle[i])
-        return np.column_stack([hinge_x[i] + c * pts[:, 0] - s * pts[:, 1],
-                                hinge_z[i] + s * pts[:, 0] + c * pts[:, 1]])
+        return np.column_stack(
+            [hinge_x[i] + c * pts[:, 0] - s * pts[:, 1], hinge_z[i] + s * pts[:, 0] + c * pts[:, 1]]
+        )
 
     for i in range(T):
         j0, j1 = max(i - 1, 0), min(i + 1, T - 1)
         if j1 == j0:
             break
-        for pts, weight in ((points, 2.0 * 2.0 * wall_friction * k0 * area),   # 2 plates x 2 faces
-                            (edge, 2.0 * kp * thickness * edge_ds)):            # 2 front edges
+        for pts, weight in (
+            (points, 2.0 * 2.0 * wall_friction * k0 * area),  # 2 plates x 2 faces
+            (edge, 2.0 * kp * thickness * edge_ds),
+        ):  # 2 front edges
             p = world(pts, i)
             vel = (world(pts, j1) - world(pts, j0)) / ((j1 - j0) * dt)
             depth = np.clip(surface(p[:, 0]) - p[:, 1], 0.0, None)
             speed = np.linalg.norm(vel, axis=1)
             moving = speed > 1e-9
             f = np.zeros_like(p)
-            f[moving] = -(weight * bulk_density * GRAVITY * depth[moving] / speed[moving])[:, None] * vel[moving]
+            f[moving] = (
+                -(weight * bulk_density * GRAVITY * depth[moving] / speed[moving])[:, None] * vel[moving]
+            )
             force[i] += f.sum(axis=0)
             r = p - np.array([hinge_x[i], hinge_z[i]])
             moment[i] += float(np.sum(r[:, 0] * f[:, 1] - r[:, 1] * f[:, 0]))
     return force, moment
+
+
+def spheres_in_plate(positions: np.ndarray, bucket: Any, hinge: np.ndarray, bucket_angle: float) -> int:
+    """Number of sphere centres inside the bucket's plate section (between its inner and outer
+    surfaces) at the pose (``hinge`` (3,) [m], angle [rad]): spheres that tunnelled into the
+    plate, where both surfaces squeeze them with forces far above the bulk's."""
+    from matplotlib.path import Path as MplPath
+
+    sec = bucket._section
+    plate = MplPath(np.vstack([sec["inner"], sec["outer"][::-1]]))
+    d = positions - hinge[None, :]
+    c, s = math.cos(bucket_angle), math.sin(bucket_angle)
+    xb = c * d[:, 0] + s * d[:, 2]
+    zb = -s * d[:, 0] + c * d[:, 2]
+    return int(np.count_nonzero(plate.contains_points(np.column_stack([xb, zb]))))

@@ -25,14 +25,19 @@ def write_outputs(result: ShovelResult, out_dir: str | Path) -> dict[str, str]:
     out.mkdir(parents=True, exist_ok=True)
     paths: dict[str, str] = {}
     frame = pd.DataFrame({k: np.asarray(result.series[k]) for k in SERIES_COLUMNS})
-    for name, writer in (("timeseries.csv", lambda p: frame.to_csv(p, index=False, float_format="%.9g")),
-                         ("timeseries.parquet", lambda p: frame.to_parquet(p, index=False))):
+    for name, writer in (
+        ("timeseries.csv", lambda p: frame.to_csv(p, index=False, float_format="%.9g")),
+        ("timeseries.parquet", lambda p: frame.to_parquet(p, index=False)),
+    ):
         tmp = out / (name + ".part")
         writer(tmp)
         tmp.replace(out / name)
         paths[name] = str(out / name)
-    for name, data in (("summary.json", result.summary.to_dict()), ("pile.json", result.pile.to_dict()),
-                       ("trajectory.json", {**result.trajectory.to_dict(), **result.path.to_dict()})):
+    for name, data in (
+        ("summary.json", result.summary.to_dict()),
+        ("pile.json", result.pile.to_dict()),
+        ("trajectory.json", {**result.trajectory.to_dict(), **result.path.to_dict()}),
+    ):
         tmp = out / (name + ".part")
         tmp.write_text(json.dumps(to_jsonable(data), indent=2), encoding="utf-8")
         tmp.replace(out / name)
@@ -53,13 +58,20 @@ def plot_pass(result: ShovelResult, out_dir: Path) -> dict[str, str]:
     s = result.series
     t = s["time_s"]
     paths = {}
-    for xkey, xlabel, name in (("time_s", "time [s]", "force_time.png"),
-                               ("insertion_depth_m", "insertion depth [m]", "force_depth.png")):
+    for xkey, xlabel, name in (
+        ("time_s", "time [s]", "force_time.png"),
+        ("insertion_depth_m", "insertion depth [m]", "force_depth.png"),
+    ):
         x = s[xkey]
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
         a1.plot(x, s["shovel_force_raw_N"] / 1e3, color="0.75", lw=0.6, label="shovel force (raw sensor)")
-        a1.plot(x, s["shovel_force_N"] / 1e3, color="C0", lw=1.6,
-                label=f"shovel force ({result.summary.window_s:g} s average)")
+        a1.plot(
+            x,
+            s["shovel_force_N"] / 1e3,
+            color="C0",
+            lw=1.6,
+            label=f"shovel force ({result.summary.window_s:g} s average)",
+        )
         a1.plot(x, s["vertical_force_N"] / 1e3, color="C1", lw=1.2, label="vertical force (up +)")
         if np.any(s["side_plate_force_N"]):
             a1.plot(x, s["side_plate_force_N"] / 1e3, color="C2", lw=1.0, ls="--", label="side plates' share")
@@ -73,8 +85,10 @@ def plot_pass(result: ShovelResult, out_dir: Path) -> dict[str, str]:
         a2.legend(fontsize=8)
         a2.grid(alpha=0.3)
         sm = result.summary
-        fig.suptitle(f"{sm.machine} bucket in the pile ({sm.mode}, scale {sm.scale:g}): peak "
-                     f"{sm.peak_shovel_force_N / 1e3:.0f} kN at {sm.peak_insertion_depth_m:.2f} m")
+        fig.suptitle(
+            f"{sm.machine} bucket in the pile ({sm.mode}, scale {sm.scale:g}): peak "
+            f"{sm.peak_shovel_force_N / 1e3:.0f} kN at {sm.peak_insertion_depth_m:.2f} m"
+        )
         fig.tight_layout()
         fig.savefig(out_dir / name, dpi=120)
         plt.close(fig)
@@ -84,7 +98,9 @@ def plot_pass(result: ShovelResult, out_dir: Path) -> dict[str, str]:
     ax.set_xlabel("time [s]")
     ax.set_ylabel("payload [t]")
     ax.grid(alpha=0.3)
-    ax.set_title(f"payload {result.summary.payload_kg / 1e3:.2f} t, fill factor {result.summary.fill_factor:.2f}")
+    ax.set_title(
+        f"payload {result.summary.payload_kg / 1e3:.2f} t, fill factor {result.summary.fill_factor:.2f}"
+    )
     fig.tight_layout()
     fig.savefig(out_dir / "payload.png", dpi=120)
     plt.close(fig)
@@ -103,9 +119,18 @@ def plot_snapshot(result: ShovelResult, path: Path) -> str:
     pos, rad = result.final_positions, result.final_radii
     fig, ax = plt.subplots(figsize=(9, 4.5))
     order = np.argsort(pos[:, 1])
-    col = EllipseCollection(2 * rad[order], 2 * rad[order], np.zeros(len(order)), units="xy",
-                            offsets=pos[order][:, [0, 2]], offset_transform=ax.transData,
-                            array=pos[order, 1], cmap="copper", alpha=0.8, linewidths=0)
+    col = EllipseCollection(
+        2 * rad[order],
+        2 * rad[order],
+        np.zeros(len(order)),
+        units="xy",
+        offsets=pos[order][:, [0, 2]],
+        offset_transform=ax.transData,
+        array=pos[order, 1],
+        cmap="copper",
+        alpha=0.8,
+        linewidths=0,
+    )
     ax.add_collection(col)
     out = result.bucket_outline
     ax.fill(out[:, 0], out[:, 1], color="C0", alpha=0.9, label="bucket section")
@@ -139,5 +164,8 @@ def summary_rows(result: Any) -> list[list[Any]]:
         ["cylinder peak vs shovel-force peak [s]", s.cylinder_peak_lag_s],
         ["particles / spheres", f"{s.particles} / {s.spheres}"],
         ["DEM steps, dt [s]", f"{s.steps}, {s.dt_s:.3g}"],
-        ["wall time [s] (pile build)", f"{s.wall_time_s:.1f} ({'cached' if s.pile_from_cache else f'{s.pile_wall_time_s:.1f}'})"],
+        [
+            "wall time [s] (pile build)",
+            f"{s.wall_time_s:.1f} ({'cached' if s.pile_from_cache else f'{s.pile_wall_time_s:.1f}'})",
+        ],
     ]

@@ -30,8 +30,17 @@ import numpy as np
 from ..errors import InputError
 from ..results import Result
 
-__all__ = ["Trajectory", "PassSpec", "standard_pass", "read_trajectory", "BucketPath",
-           "bucket_path", "slice_mesh", "full_mesh", "payload_polygon"]
+__all__ = [
+    "Trajectory",
+    "PassSpec",
+    "standard_pass",
+    "read_trajectory",
+    "BucketPath",
+    "bucket_path",
+    "slice_mesh",
+    "full_mesh",
+    "payload_polygon",
+]
 
 
 @dataclass(frozen=True)
@@ -56,7 +65,9 @@ class Trajectory(Result):
     def at(self, t: Any) -> dict[str, np.ndarray]:
         """Travel and strokes [m] linearly interpolated at times ``t`` [s]."""
         t = np.asarray(t, dtype=float)
-        return {k: np.interp(t, self.time, getattr(self, k)) for k in ("travel", "lift_stroke", "tilt_stroke")}
+        return {
+            k: np.interp(t, self.time, getattr(self, k)) for k in ("travel", "lift_stroke", "tilt_stroke")
+        }
 
 
 @dataclass(frozen=True)
@@ -94,13 +105,18 @@ class PassSpec:
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise InputError(field=f"pass.{name}", value=v, allowed="must be finite and >= 0")
-        if self.insertion_depth is not None and not (math.isfinite(self.insertion_depth)
-                                                     and self.insertion_depth > 0):
-            raise InputError(field="pass.insertion_depth", value=self.insertion_depth,
-                             allowed="must be finite and > 0 m")
+        if self.insertion_depth is not None and not (
+            math.isfinite(self.insertion_depth) and self.insertion_depth > 0
+        ):
+            raise InputError(
+                field="pass.insertion_depth", value=self.insertion_depth, allowed="must be finite and > 0 m"
+            )
         if self.speed > 3.0:
-            raise InputError(field="pass.speed", value=self.speed,
-                             allowed="at most 3 m/s (a loader drives into a pile at 0.3-1.2 m/s)")
+            raise InputError(
+                field="pass.speed",
+                value=self.speed,
+                allowed="at most 3 m/s (a loader drives into a pile at 0.3-1.2 m/s)",
+            )
 
 
 def _ramped_profile(t: np.ndarray, segments: list[tuple[float, float, float]], ramp: float) -> np.ndarray:
@@ -121,7 +137,9 @@ def standard_pass(machine: Any, spec: PassSpec | None = None, *, sample_rate: fl
     the toe); the ramps are compensated so the distance is exact.
     """
     spec = spec or PassSpec()
-    depth = spec.insertion_depth if spec.insertion_depth is not None else spec.k_insertion * machine.bucket_depth
+    depth = (
+        spec.insertion_depth if spec.insertion_depth is not None else spec.k_insertion * machine.bucket_depth
+    )
     lift0, tilt0 = machine.dig_strokes
     lift_max, tilt_max = machine.linkage.stroke_limits
     distance = spec.gap + depth
@@ -136,8 +154,11 @@ def standard_pass(machine: Any, spec: PassSpec | None = None, *, sample_rate: fl
     t = np.linspace(0.0, total, n)
     travel = _ramped_profile(t, [(0.0, t_drive, spec.speed)], r)
     tilt = tilt0 + _ramped_profile(t, [(t_drive, t_drive + t_crowd, tilt_speed)], r)
-    lift = lift0 + (_ramped_profile(t, [(t_drive, t_drive + t_lift + r, lift_speed)], r) if t_lift > 0
-                    else np.zeros_like(t))
+    lift = lift0 + (
+        _ramped_profile(t, [(t_drive, t_drive + t_lift + r, lift_speed)], r)
+        if t_lift > 0
+        else np.zeros_like(t)
+    )
     tilt = np.minimum(tilt, tilt_max)
     lift = np.minimum(lift, lift_max)
     return Trajectory(t, travel, lift, tilt, source="standard pass")
@@ -155,12 +176,18 @@ def read_trajectory(path: str | Path, machine: Any) -> Trajectory:
         bad = np.nonzero((d[key] < 0) | (d[key] > smax))[0]
         if bad.size:
             i = int(bad[0])
-            raise InputError(field=name, value=float(d[key][i]), source=str(path), row=i + 1,
-                             allowed=f"within the {machine.name} cylinder's stroke [0, {smax:.4g}] m")
+            raise InputError(
+                field=name,
+                value=float(d[key][i]),
+                source=str(path),
+                row=i + 1,
+                allowed=f"within the {machine.name} cylinder's stroke [0, {smax:.4g}] m",
+            )
     if d["time"].size < 2:
         raise InputError(field="time_s", value=d["time"].size, source=str(path), allowed="at least 2 rows")
-    return Trajectory(d["time"] - d["time"][0], d["travel"] - d["travel"][0], d["lift"], d["tilt"],
-                      source=str(path))
+    return Trajectory(
+        d["time"] - d["time"][0], d["travel"] - d["travel"][0], d["lift"], d["tilt"], source=str(path)
+    )
 
 
 # ============================================================================ meshes
@@ -171,7 +198,9 @@ def _section(bucket: Any, max_edge: float) -> tuple[np.ndarray, np.ndarray]:
     return _refine_pair(sec["inner"], sec["outer"], max_edge)
 
 
-def slice_mesh(bucket: Any, y_lo: float, y_hi: float, max_edge: float = 0.08) -> tuple[np.ndarray, np.ndarray]:
+def slice_mesh(
+    bucket: Any, y_lo: float, y_hi: float, max_edge: float = 0.08
+) -> tuple[np.ndarray, np.ndarray]:
     """The bucket's plate section (inner and outer surfaces, lip bevel, top rim) extruded from
     ``y_lo`` to ``y_hi`` [m] without side plates: the bucket of a periodic slice.
 
@@ -199,8 +228,8 @@ def slice_mesh(bucket: Any, y_lo: float, y_hi: float, max_edge: float = 0.08) ->
 
     sheet(inner)
     sheet(outer)
-    sheet(np.array([inner[0], outer[0]]))     # lip bevel
-    sheet(np.array([inner[-1], outer[-1]]))   # top rim of the back
+    sheet(np.array([inner[0], outer[0]]))  # lip bevel
+    sheet(np.array([inner[-1], outer[-1]]))  # top rim of the back
     return np.asarray(verts, dtype=float), np.asarray(faces, dtype=np.int64)
 
 
@@ -251,8 +280,9 @@ class BucketPath(Result):
         return PrescribedMotion(self.time, self.position, self.quaternion)
 
 
-def bucket_path(machine: Any, trajectory: Trajectory, *, toe_x: float = 0.0, gap: float = 0.05,
-                edge_height: float = 0.0) -> BucketPath:
+def bucket_path(
+    machine: Any, trajectory: Trajectory, *, toe_x: float = 0.0, gap: float = 0.05, edge_height: float = 0.0
+) -> BucketPath:
     """Place ``trajectory`` in the world (see the module doc): the cutting edge ``gap`` [m] in
     front of the toe and ``edge_height`` [m] above the ground at the start."""
     from ..bucket import bucket_motion
@@ -262,14 +292,30 @@ def bucket_path(machine: Any, trajectory: Trajectory, *, toe_x: float = 0.0, gap
     tip0 = poses0.bucket_point(tip_body)
     start_x = toe_x - gap - float(trajectory.travel[0]) - float(tip0[0])
     z_shift = edge_height - float(tip0[1])
-    m = bucket_motion(machine, trajectory.time, trajectory.lift_stroke, trajectory.tilt_stroke,
-                      trajectory.travel, start_x=start_x, source=trajectory.source)
+    m = bucket_motion(
+        machine,
+        trajectory.time,
+        trajectory.lift_stroke,
+        trajectory.tilt_stroke,
+        trajectory.travel,
+        start_x=start_x,
+        source=trajectory.source,
+    )
     pos = m["position"].copy()
     pos[:, 2] += z_shift
     theta = m["bucket_angle"]
     c, s = np.cos(theta), np.sin(theta)
     # body x-z -> world: rotation by the bucket angle (counter-clockwise in the x-z view)
-    tip = np.column_stack([pos[:, 0] + c * tip_body[0] - s * tip_body[1],
-                           pos[:, 2] + s * tip_body[0] + c * tip_body[1]])
-    return BucketPath(trajectory.time.copy(), pos, m["quaternion"], theta, tip,
-                      np.clip(tip[:, 0] - toe_x, 0.0, None), start_x, z_shift)
+    tip = np.column_stack(
+        [pos[:, 0] + c * tip_body[0] - s * tip_body[1], pos[:, 2] + s * tip_body[0] + c * tip_body[1]]
+    )
+    return BucketPath(
+        trajectory.time.copy(),
+        pos,
+        m["quaternion"],
+        theta,
+        tip,
+        np.clip(tip[:, 0] - toe_x, 0.0, None),
+        start_x,
+        z_shift,
+    )

@@ -42,8 +42,18 @@ from ..config import ConfigModel, load_yaml, quantity
 from ..errors import InputError
 from ..results import Result
 
-__all__ = ["PileSpec", "Pile", "build_pile", "load_pile_spec", "pile_key", "material_for_scale",
-           "default_pile_spec", "place_pile", "add_pile_walls", "PILE_FORMAT"]
+__all__ = [
+    "PileSpec",
+    "Pile",
+    "build_pile",
+    "load_pile_spec",
+    "pile_key",
+    "material_for_scale",
+    "default_pile_spec",
+    "place_pile",
+    "add_pile_walls",
+    "PILE_FORMAT",
+]
 
 #: Version of the cached pile layout; part of the cache key.
 PILE_FORMAT = "wheelloader-pile-1"
@@ -64,23 +74,35 @@ class PileSpec(ConfigModel):
     material: str | None = Field(None, description="bulk-material YAML file (path)")
     shape: Literal["heap", "bank"] = "heap"
     height: float = quantity(1.0, unit="m", gt=0.05, le=10.0, description="pile height above ground")
-    face_angle_deg: float = quantity(38.0, unit="deg", gt=10.0, lt=80.0,
-                                     description="face angle from horizontal (bank; heap fallback)")
-    depth_behind_crest: float = quantity(0.8, unit="m", ge=0.0, le=20.0,
-                                         description="length of the level top behind the crest")
-    slice_width: float | None = quantity(0.3, unit="m", gt=0.0, le=20.0,
-                                         description="periodic slice width (None: full width)")
-    full_width: float | None = quantity(None, unit="m", gt=0.0, le=20.0,
-                                        description="pile width between side walls (full-width mode)")
+    face_angle_deg: float = quantity(
+        38.0, unit="deg", gt=10.0, lt=80.0, description="face angle from horizontal (bank; heap fallback)"
+    )
+    depth_behind_crest: float = quantity(
+        0.8, unit="m", ge=0.0, le=20.0, description="length of the level top behind the crest"
+    )
+    slice_width: float | None = quantity(
+        0.3, unit="m", gt=0.0, le=20.0, description="periodic slice width (None: full width)"
+    )
+    full_width: float | None = quantity(
+        None, unit="m", gt=0.0, le=20.0, description="pile width between side walls (full-width mode)"
+    )
     scale: float = quantity(4.0, unit="1", ge=1.0, le=20.0, description="coarse-graining factor s")
     ground: Literal["steel", "material"] = Field(
-        "material", description="ground contact law: the material's wall (steel) coefficients, or "
-        "particle-particle coefficients (a ground of the same material)")
+        "material",
+        description="ground contact law: the material's wall (steel) coefficients, or "
+        "particle-particle coefficients (a ground of the same material)",
+    )
     seed: int = Field(1, ge=0, description="seed of the random packing")
-    ke_threshold: float = quantity(1e-6, unit="J/kg", gt=0.0, le=1.0,
-                                   description="settled when the kinetic energy per unit mass falls below")
-    max_settle_time: float = quantity(3.0, unit="s", gt=0.0, le=60.0,
-                                      description="longest settling time of each settling stage")
+    ke_threshold: float = quantity(
+        1e-6,
+        unit="J/kg",
+        gt=0.0,
+        le=1.0,
+        description="settled when the kinetic energy per unit mass falls below",
+    )
+    max_settle_time: float = quantity(
+        3.0, unit="s", gt=0.0, le=60.0, description="longest settling time of each settling stage"
+    )
     max_particles: int = Field(400_000, ge=1, le=5_000_000, description="refuse piles with more particles")
 
     @model_validator(mode="after")
@@ -139,9 +161,12 @@ def _engine_version() -> str:
 
 def pile_key(spec: PileSpec, material: Any) -> str:
     """Cache key: a hash of the pile spec, the material, the cache format and the engine version."""
-    payload = {"format": PILE_FORMAT, "spec": spec.model_dump(exclude={"material"}),
-               "material": material.model_dump(exclude={"description", "calibrated"}),
-               "engine": _engine_version()}
+    payload = {
+        "format": PILE_FORMAT,
+        "spec": spec.model_dump(exclude={"material"}),
+        "material": material.model_dump(exclude={"description", "calibrated"}),
+        "engine": _engine_version(),
+    }
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()[:20]
 
 
@@ -191,6 +216,10 @@ class Pile(Result):
         """Mass of the pile [kg]."""
         return float(self.masses.sum())
 
+    def material_for_run(self) -> Any:
+        """The bulk material at the pile's particle size (coarse-grained by ``spec.scale``)."""
+        return material_for_scale(self.material, self.spec.scale)
+
     def surface_height(self, x: Any) -> np.ndarray:
         """Height [m] of the undisturbed pile surface at world x [m] (toe at 0, face, level top)."""
         x = np.asarray(x, dtype=float)
@@ -205,8 +234,14 @@ class Pile(Result):
         meta["spec"] = self.spec.model_dump()
         meta["material"] = self.material.model_dump()
         tmp = path.with_name(path.name + ".part.npz")
-        np.savez_compressed(tmp, positions=self.positions, orientations=self.orientations,
-                            scales=self.scales, masses=self.masses, meta=np.array(json.dumps(meta)))
+        np.savez_compressed(
+            tmp,
+            positions=self.positions,
+            orientations=self.orientations,
+            scales=self.scales,
+            masses=self.masses,
+            meta=np.array(json.dumps(meta)),
+        )
         tmp.replace(path)  # never a half-written cache entry
         return path
 
@@ -236,8 +271,10 @@ def _face_angle_target(spec: PileSpec, material: Any) -> tuple[float, str | None
     rec = getattr(material, "calibrated", None)
     if rec is not None and "repose_angle_deg" in rec.targets:
         return float(rec.targets["repose_angle_deg"]), None
-    note = (f"heap face at {spec.face_angle_deg:g} deg: the material file carries no calibrated "
-            "repose angle (calibrate it with `wheelloader calibrate bulk`)")
+    note = (
+        f"heap face at {spec.face_angle_deg:g} deg: the material file carries no calibrated "
+        "repose angle (calibrate it with `wheelloader calibrate bulk`)"
+    )
     return spec.face_angle_deg, note
 
 
@@ -247,8 +284,13 @@ def _new_simulation(spec: PileSpec, material: Any, lo: np.ndarray, hi: np.ndarra
     from .. import dem
 
     objs = material.dem_objects()
-    sim = dem.Simulation(dem.Box(lo, hi, periodic=(False, spec.periodic, False)), seed=spec.seed,
-                         threads=threads, failure_dir=None, overlap_tolerance=0.25)
+    sim = dem.Simulation(
+        dem.Box(lo, hi, periodic=(False, spec.periodic, False)),
+        seed=spec.seed,
+        threads=threads,
+        failure_dir=None,
+        overlap_tolerance=0.25,
+    )
     ore, steel = objs["material"], objs["wall_material"]
     sim.set_interaction(ore, ore, objs["interaction"])
     sim.set_interaction(ore, steel, objs["wall_interaction"])
@@ -319,8 +361,14 @@ def _measure(sim: Any, spec: PileSpec, toe_x: float, back_x: float, length: floa
 
     xs = np.linspace(toe_x + length, back_x - length, 400)
     area = float(np.sum(np.clip(ceiling(xs) - length, 0.0, None)) * (xs[1] - xs[0]))
-    sel = ((pos[:, 0] > xs[0]) & (pos[:, 0] < xs[-1]) & (pos[:, 2] > length)
-           & (pos[:, 2] < ceiling(pos[:, 0])) & (pos[:, 1] > ylo) & (pos[:, 1] < yhi))
+    sel = (
+        (pos[:, 0] > xs[0])
+        & (pos[:, 0] < xs[-1])
+        & (pos[:, 2] > length)
+        & (pos[:, 2] < ceiling(pos[:, 0]))
+        & (pos[:, 1] > ylo)
+        & (pos[:, 1] < yhi)
+    )
     vol = area * (yhi - ylo)
     dens = float(mass[sel].sum() / vol) if vol > 0 else float("nan")
     return {"height": height, "face_angle_deg": angle, "bulk_density": dens}
@@ -328,16 +376,28 @@ def _measure(sim: Any, spec: PileSpec, toe_x: float, back_x: float, length: floa
 
 def _check_spec(spec: PileSpec, material: Any, length: float) -> None:
     if spec.periodic and spec.width < 4.0 * length:
-        raise InputError(field="pile.slice_width", value=spec.width,
-                         allowed=f"at least 4 particle lengths = {4 * length:.4g} m at scale {spec.scale:g} "
-                                 "(narrower slices lock the particles across the period)")
+        raise InputError(
+            field="pile.slice_width",
+            value=spec.width,
+            allowed=f"at least 4 particle lengths = {4 * length:.4g} m at scale {spec.scale:g} "
+            "(narrower slices lock the particles across the period)",
+        )
     if spec.height < 4.0 * length:
-        raise InputError(field="pile.height", value=spec.height,
-                         allowed=f"at least 4 particle lengths = {4 * length:.4g} m at scale {spec.scale:g}")
+        raise InputError(
+            field="pile.height",
+            value=spec.height,
+            allowed=f"at least 4 particle lengths = {4 * length:.4g} m at scale {spec.scale:g}",
+        )
 
 
-def build_pile(spec: PileSpec, material: Any, *, cache_dir: str | Path | None = None,
-               threads: int | None = None, progress: bool = False) -> Pile:
+def build_pile(
+    spec: PileSpec,
+    material: Any,
+    *,
+    cache_dir: str | Path | None = None,
+    threads: int | None = None,
+    progress: bool = False,
+) -> Pile:
     """Fill, settle, cut the face and settle again (see the module doc); cached by :func:`pile_key`.
 
     ``material`` is a :class:`~wheelloader.calibration.BulkMaterial` at its own particle size
@@ -370,9 +430,12 @@ def build_pile(spec: PileSpec, material: Any, *, cache_dir: str | Path | None = 
     mean_vol = unit_volume * _mean_cube(coarse)
     count = int(round(solid / mean_vol))
     if count > spec.max_particles:
-        raise InputError(field="pile", value=f"{count} particles",
-                         allowed=f"at most max_particles = {spec.max_particles}: raise pile.scale "
-                                 f"(now {spec.scale:g}) or shrink the pile")
+        raise InputError(
+            field="pile",
+            value=f"{count} particles",
+            allowed=f"at most max_particles = {spec.max_particles}: raise pile.scale "
+            f"(now {spec.scale:g}) or shrink the pile",
+        )
     lo = np.array([toe_x - 0.5, -half, -0.05])
     hi = np.array([back_x + 0.5, half, 3.2 * fill_height + 0.5])
     sim, objs = _new_simulation(spec, coarse, lo, hi, threads)
@@ -386,47 +449,79 @@ def build_pile(spec: PileSpec, material: Any, *, cache_dir: str | Path | None = 
     m_mean = float(material_for_scale(material, spec.scale).material.density_kg_m3) * mean_vol
     placed = 0
     for _round in range(6):
-        placed += _fill_round(sim, coarse, objs, template, count - placed, region_lo, region_hi,
-                              spec.seed + _round)
+        placed += _fill_round(
+            sim, coarse, objs, template, count - placed, region_lo, region_hi, spec.seed + _round
+        )
         if placed >= count:
             break
         sim.settle(0.5, ke_threshold_per_particle=spec.ke_threshold * m_mean, check_interval=0.05)
-    st1 = sim.settle(spec.max_settle_time, ke_threshold_per_particle=spec.ke_threshold * m_mean,
-                     check_interval=0.05, progress=progress)
+    st1 = sim.settle(
+        spec.max_settle_time,
+        ke_threshold_per_particle=spec.ke_threshold * m_mean,
+        check_interval=0.05,
+        progress=progress,
+    )
     settled_top = _measure(sim, spec, toe_x, back_x, length)["height"]
     # cut: keep what lies below the bank line (face from the toe, level top at the height)
     pos = sim.particles.positions
     keep = pos[:, 2] <= np.minimum((pos[:, 0] - toe_x) * tan, spec.height)
     notes = [note] if note else []
     if settled_top < spec.height:
-        notes.append(f"the settled fill stood at {settled_top:.3g} m, below the requested height "
-                     f"{spec.height:g} m: the pile is lower")
+        notes.append(
+            f"the settled fill stood at {settled_top:.3g} m, below the requested height "
+            f"{spec.height:g} m: the pile is lower"
+        )
     sim2, objs2 = _new_simulation(spec, coarse, lo, hi, threads)
     add_pile_walls(sim2, spec, objs2, back_x)
     ids = np.nonzero(keep)[0]
     _copy_particles(sim, sim2, ids, template, objs2["material"])
-    st2 = sim2.settle(spec.max_settle_time, ke_threshold_per_particle=spec.ke_threshold * m_mean,
-                      check_interval=0.05, progress=progress)
+    st2 = sim2.settle(
+        spec.max_settle_time,
+        ke_threshold_per_particle=spec.ke_threshold * m_mean,
+        check_interval=0.05,
+        progress=progress,
+    )
     meas = _measure(sim2, spec, toe_x, back_x, length)
     if not (st1.settled and st2.settled):
         notes.append("the pile did not reach the kinetic-energy threshold within max_settle_time")
     pile = Pile(
-        spec=spec, material=material, key=key,
-        positions=sim2.particles.positions, orientations=sim2.particles.orientations,
-        scales=_scales(sim2), masses=sim2.particles.masses,
-        toe_x=toe_x, crest_x=crest_x, back_x=back_x, height=meas["height"],
-        bulk_density=meas["bulk_density"], face_angle_deg=meas["face_angle_deg"],
-        target_face_angle_deg=target_angle, particle_count=len(sim2.particles),
-        sphere_count=int(sim2.spheres.radii.shape[0]), particle_length=length,
-        sphere_radius_min=float(sim2.spheres.radii.min()), settle_time=st1.time + st2.time,
-        wall_time=time.perf_counter() - t0, notes=tuple(notes))
+        spec=spec,
+        material=material,
+        key=key,
+        positions=sim2.particles.positions,
+        orientations=sim2.particles.orientations,
+        scales=_scales(sim2),
+        masses=sim2.particles.masses,
+        toe_x=toe_x,
+        crest_x=crest_x,
+        back_x=back_x,
+        height=meas["height"],
+        bulk_density=meas["bulk_density"],
+        face_angle_deg=meas["face_angle_deg"],
+        target_face_angle_deg=target_angle,
+        particle_count=len(sim2.particles),
+        sphere_count=int(sim2.spheres.radii.shape[0]),
+        particle_length=length,
+        sphere_radius_min=float(sim2.spheres.radii.min()),
+        settle_time=st1.time + st2.time,
+        wall_time=time.perf_counter() - t0,
+        notes=tuple(notes),
+    )
     if cache is not None:
         pile.save(cache)
     return pile
 
 
-def _fill_round(sim: Any, coarse: Any, objs: dict[str, Any], template: Any, count: int,
-                region_lo: tuple, region_hi: tuple, seed: int) -> int:
+def _fill_round(
+    sim: Any,
+    coarse: Any,
+    objs: dict[str, Any],
+    template: Any,
+    count: int,
+    region_lo: tuple,
+    region_hi: tuple,
+    seed: int,
+) -> int:
     """Fill up to ``count`` particles above what is already there; returns how many were placed."""
     import warnings
 
@@ -439,13 +534,20 @@ def _fill_round(sim: Any, coarse: Any, objs: dict[str, Any], template: Any, coun
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # a full region is expected: topped up next round
         if template is not None:
-            ids = sim.fill(dem.BoxRegion(lo, region_hi), count=count, template=template,
-                           material=objs["material"], size_distribution=objs["size_distribution"], seed=seed)
+            ids = sim.fill(
+                dem.BoxRegion(lo, region_hi),
+                count=count,
+                template=template,
+                material=objs["material"],
+                size_distribution=objs["size_distribution"],
+                seed=seed,
+            )
         else:  # plain spheres: the size distribution is one of radii
             p, r = coarse.particle, coarse.particle.sphere_radius_m
             radius = dem.Uniform(r * p.scale_low, r * p.scale_high) if p.scale_high > p.scale_low else r
-            ids = sim.fill(dem.BoxRegion(lo, region_hi), count=count, radius=radius,
-                           material=objs["material"], seed=seed)
+            ids = sim.fill(
+                dem.BoxRegion(lo, region_hi), count=count, radius=radius, material=objs["material"], seed=seed
+            )
     return int(len(ids))
 
 
@@ -467,8 +569,9 @@ def _copy_particles(src: Any, dst: Any, ids: np.ndarray, template: Any, material
     if template is None:
         dst.add_spheres(pos, src.spheres.radii[ids], material)
     else:
-        dst.add_clumps(template, pos, material, orientations=src.particles.orientations[ids],
-                       scale=_scales(src)[ids])
+        dst.add_clumps(
+            template, pos, material, orientations=src.particles.orientations[ids], scale=_scales(src)[ids]
+        )
 
 
 def place_pile(sim: Any, pile: Pile) -> None:
@@ -479,14 +582,16 @@ def place_pile(sim: Any, pile: Pile) -> None:
         r = pile.scales  # plain spheres keep their radius in ``scales``
         sim.add_spheres(pile.positions, r, objs["material"])
     else:
-        sim.add_clumps(template, pile.positions, objs["material"], orientations=pile.orientations,
-                       scale=pile.scales)
+        sim.add_clumps(
+            template, pile.positions, objs["material"], orientations=pile.orientations, scale=pile.scales
+        )
 
 
 def default_pile_spec(machine: Any, material: Any, *, full: bool = False, scale: float = 4.0) -> PileSpec:
     """The pile a class's standard pass runs in (SI units): a heap high enough to bury the
     bucket at the insertion depth L = k L1 (height 1.15 L tan(face), at most 3 m), long
-    enough behind the crest for the bucket (0.5 m beyond L), a 0.3 m periodic slice (or, with
+    enough behind the crest for the bucket (0.8 m beyond L: the crowd swings the cutting edge
+    forward), a 0.3 m periodic slice (or, with
     ``full``, the bucket width plus side plates and six particle lengths each side)."""
     from .path import PassSpec
 
@@ -495,11 +600,12 @@ def default_pile_spec(machine: Any, material: Any, *, full: bool = False, scale:
     depth = PassSpec().k_insertion * machine.bucket_depth
     height = min(round(1.15 * depth * tan / 0.05) * 0.05, 3.0)
     crest = height / tan
-    behind = max(0.5, depth + 0.5 - crest)
+    behind = max(0.8, depth + 0.8 - crest)
     length = 3.4 * material.particle.sphere_radius_m * scale * material.particle.scale_high
     width = dict(slice_width=0.3, full_width=None)
     if full:
         b = machine.config.bucket
-        width = dict(slice_width=None,
-                     full_width=round(b.inner_width + 2 * b.plate_thickness + 12 * length, 2))
+        width = dict(
+            slice_width=None, full_width=round(b.inner_width + 2 * b.plate_thickness + 12 * length, 2)
+        )
     return PileSpec(height=height, depth_behind_crest=round(behind, 2), scale=scale, **width)

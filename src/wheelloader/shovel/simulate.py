@@ -46,16 +46,43 @@ from .path import (
     slice_mesh,
     standard_pass,
 )
-from .pile import Pile, add_pile_walls, material_for_scale, place_pile
+from .pile import Pile, add_pile_walls, place_pile
 
-__all__ = ["ShovelResult", "ShovelSummary", "simulate", "check_case", "SERIES_COLUMNS"]
+__all__ = [
+    "ShovelResult",
+    "ShovelSummary",
+    "ShovelCase",
+    "simulate",
+    "prepare_case",
+    "assemble",
+    "check_case",
+    "SERIES_COLUMNS",
+]
 
 #: Columns of the time-series table (SI units).
 SERIES_COLUMNS = (
-    "time_s", "travel_m", "lift_stroke_m", "tilt_stroke_m", "insertion_depth_m", "bucket_angle_rad",
-    "fx_N", "fy_N", "fz_N", "mx_Nm", "my_Nm", "mz_Nm", "shovel_force_raw_N", "shovel_force_N",
-    "vertical_force_N", "hinge_torque_Nm", "side_plate_force_N", "payload_kg",
-    "lift_force_N", "tilt_force_N", "lift_pressure_Pa", "tilt_pressure_Pa",
+    "time_s",
+    "travel_m",
+    "lift_stroke_m",
+    "tilt_stroke_m",
+    "insertion_depth_m",
+    "bucket_angle_rad",
+    "fx_N",
+    "fy_N",
+    "fz_N",
+    "mx_Nm",
+    "my_Nm",
+    "mz_Nm",
+    "shovel_force_raw_N",
+    "shovel_force_N",
+    "vertical_force_N",
+    "hinge_torque_Nm",
+    "side_plate_force_N",
+    "payload_kg",
+    "lift_force_N",
+    "tilt_force_N",
+    "lift_pressure_Pa",
+    "tilt_pressure_Pa",
 )
 
 #: Smallest plate thickness over the smallest sphere radius: a sphere whose overlap with one
@@ -127,15 +154,31 @@ class ShovelResult(Result):
     final_radii: np.ndarray = field(repr=False)
     bucket_outline: np.ndarray = field(repr=False)
 
-    _dict_exclude = ("series", "pile", "path", "trajectory", "final_positions", "final_radii",
-                     "bucket_outline")
+    _dict_exclude = (
+        "series",
+        "pile",
+        "path",
+        "trajectory",
+        "final_positions",
+        "final_radii",
+        "bucket_outline",
+    )
 
 
 class _Probe:
     """A reporter that samples the payload, trapped particles and speeds every ``every`` steps."""
 
-    def __init__(self, every: int, path: BucketPath, t_offset: float, polygon: Any, half_width: float | None,
-                 floor_z: float, tip_x: float, heel_x: float) -> None:
+    def __init__(
+        self,
+        every: int,
+        path: BucketPath,
+        t_offset: float,
+        polygon: Any,
+        half_width: float | None,
+        floor_z: float,
+        tip_x: float,
+        heel_x: float,
+    ) -> None:
         self.every_steps = max(1, int(every))
         self.path = path
         self.t_offset = t_offset
@@ -157,15 +200,26 @@ class _Probe:
         ang = float(np.interp(t, p.time, p.bucket_angle))
         pos = sim.particles.positions
         self.time.append(t)
-        self.payload.append(payload_mass(pos, sim.particles.masses, np.array([hx, 0.0, hz]), ang,
-                                         self.polygon, self.half_width))
-        # trapped: sphere centres under the outer floor of the bucket, between heel and tip
+        self.payload.append(
+            payload_mass(
+                pos, sim.particles.masses, np.array([hx, 0.0, hz]), ang, self.polygon, self.half_width
+            )
+        )
+        # trapped: spheres touching the outer floor from below, between heel and tip, while
+        # resting on the ground (squeezed between bucket and ground)
         c, s = math.cos(ang), math.sin(ang)
         sph = sim.spheres.positions
+        rad = sim.spheres.radii
         d = sph - np.array([hx, 0.0, hz])
         xb = c * d[:, 0] + s * d[:, 2]
         zb = -s * d[:, 0] + c * d[:, 2]
-        under = (xb > self.heel_x) & (xb < self.tip_x) & (zb < self.floor_z)
+        under = (
+            (xb > self.heel_x)
+            & (xb < self.tip_x)
+            & (zb < self.floor_z)
+            & (zb > self.floor_z - 1.5 * rad)
+            & (sph[:, 2] < 1.5 * rad)
+        )
         if self.half_width is not None:
             under &= np.abs(d[:, 1]) < self.half_width
         self.trapped.append(int(np.count_nonzero(under)))
@@ -177,120 +231,314 @@ def check_case(machine: Any, pile: Pile, path: BucketPath, dt: float, slice_mode
     a bucket too fast for the step. InputError names the field, value and what is allowed."""
     ins = float(path.insertion.max())
     if ins <= 0.0:
-        raise InputError(field="trajectory", value=f"cutting edge reaches x = {path.tip[:, 0].max():.4g} m",
-                         allowed=f"the bucket path must reach the pile's toe at x = {pile.toe_x:g} m")
+        raise InputError(
+            field="trajectory",
+            value=f"cutting edge reaches x = {path.tip[:, 0].max():.4g} m",
+            allowed=f"the bucket path must reach the pile's toe at x = {pile.toe_x:g} m",
+        )
     room = pile.back_x - 2.0 * pile.particle_length
     if path.tip[:, 0].max() > room:
-        raise InputError(field="pile.depth_behind_crest", value=pile.spec.depth_behind_crest,
-                         allowed=f"a pile long enough for the bucket: its cutting edge reaches x = "
-                                 f"{path.tip[:, 0].max():.4g} m, the back wall stands at {pile.back_x:.4g} m "
-                                 "(needs two particle lengths of material behind the edge)")
+        raise InputError(
+            field="pile.depth_behind_crest",
+            value=pile.spec.depth_behind_crest,
+            allowed=f"a pile long enough for the bucket: its cutting edge reaches x = "
+            f"{path.tip[:, 0].max():.4g} m, the back wall stands at {pile.back_x:.4g} m "
+            "(needs two particle lengths of material behind the edge)",
+        )
     if pile.height < 0.25 * ins:
-        raise InputError(field="pile.height", value=pile.height,
-                         allowed=f"a pile at least a quarter of the insertion depth high ({0.25 * ins:.3g} m)")
+        raise InputError(
+            field="pile.height",
+            value=pile.height,
+            allowed=f"a pile at least a quarter of the insertion depth high ({0.25 * ins:.3g} m)",
+        )
     t = machine.config.bucket.plate_thickness
     if t < MIN_PLATE_TO_RADIUS * pile.sphere_radius_min:
-        raise InputError(field="bucket.plate_thickness", value=t,
-                         allowed=f">= {MIN_PLATE_TO_RADIUS:g} x the smallest sphere radius "
-                                 f"({MIN_PLATE_TO_RADIUS * pile.sphere_radius_min:.4g} m): a thinner plate "
-                                 "lets particles tunnel through it")
+        raise InputError(
+            field="bucket.plate_thickness",
+            value=t,
+            allowed=f">= {MIN_PLATE_TO_RADIUS:g} x the smallest sphere radius "
+            f"({MIN_PLATE_TO_RADIUS * pile.sphere_radius_min:.4g} m): a thinner plate "
+            "lets particles tunnel through it",
+        )
     if slice_mode and pile.spec.slice_width is None:
-        raise InputError(field="pile.slice_width", value=None, allowed="slice mode needs a periodic-slice pile")
+        raise InputError(
+            field="pile.slice_width", value=None, allowed="slice mode needs a periodic-slice pile"
+        )
     if not slice_mode:
         need = machine.config.bucket.inner_width + 2 * t + 4 * pile.particle_length
         if pile.spec.full_width is None or pile.spec.full_width < need:
-            raise InputError(field="pile.full_width", value=pile.spec.full_width,
-                             allowed=f">= bucket width + plates + 4 particle lengths = {need:.4g} m")
+            raise InputError(
+                field="pile.full_width",
+                value=pile.spec.full_width,
+                allowed=f">= bucket width + plates + 4 particle lengths = {need:.4g} m",
+            )
     step = np.max(np.linalg.norm(np.diff(path.position, axis=0), axis=1) / np.diff(path.time)) * dt
     reach = float(np.linalg.norm(machine.bucket.cutting_edge))
     step += float(np.max(np.abs(np.diff(path.bucket_angle)) / np.diff(path.time))) * dt * reach
     if step > MAX_WALL_STEP_TO_RADIUS * pile.sphere_radius_min:
-        raise InputError(field="trajectory", value=f"{step:.3g} m per step",
-                         allowed=f"the bucket may move at most {MAX_WALL_STEP_TO_RADIUS:g} x the smallest "
-                                 f"sphere radius per step ({MAX_WALL_STEP_TO_RADIUS * pile.sphere_radius_min:.3g} m):"
-                                 " slow the pass or coarsen the particles")
+        raise InputError(
+            field="trajectory",
+            value=f"{step:.3g} m per step",
+            allowed=f"the bucket may move at most {MAX_WALL_STEP_TO_RADIUS:g} x the smallest "
+            f"sphere radius per step ({MAX_WALL_STEP_TO_RADIUS * pile.sphere_radius_min:.3g} m):"
+            " slow the pass or coarsen the particles",
+        )
 
 
-def simulate(machine: Any, pile: Pile, trajectory: Trajectory | None = None, *,
-             pass_spec: PassSpec | None = None, window: float = 0.1, vtk_dir: Any = None,
-             vtk_every: float = 0.1, threads: int | None = None, progress: bool = True,
-             relax_time: float = 0.05, sensor_every: int = 10, probe_interval: float = 0.02) -> ShovelResult:
+@dataclass(frozen=True)
+class ShovelCase:
+    """One pass set up for an engine: the bucket ``path`` in the world, the mesh ``vertices``
+    (n,3) [m] and ``faces`` (body frame), the domain ``box_lo``/``box_hi`` (3,) [m], the time
+    step ``dt`` [s] (0.2 Rayleigh times of the smallest sphere), ``relax_time`` [s] before the
+    bucket moves, ``edge_height`` [m] and ``slice_mode``."""
+
+    path: BucketPath
+    vertices: np.ndarray
+    faces: np.ndarray
+    box_lo: np.ndarray
+    box_hi: np.ndarray
+    dt: float
+    relax_time: float
+    edge_height: float
+    slice_mode: bool
+
+    def shifted_path(self) -> BucketPath:
+        """The path on the simulation clock (its time plus ``relax_time``)."""
+        p = self.path
+        return BucketPath(
+            p.time + self.relax_time,
+            p.position,
+            p.quaternion,
+            p.bucket_angle,
+            p.tip,
+            p.insertion,
+            p.start_x,
+            p.z_shift,
+        )
+
+
+def prepare_case(
+    machine: Any,
+    pile: Pile,
+    trajectory: Trajectory,
+    pass_spec: PassSpec,
+    *,
+    relax_time: float = 0.05,
+    dt_fraction: float = 0.2,
+    bucket_mesh: tuple[np.ndarray, np.ndarray] | None = None,
+) -> ShovelCase:
+    """Place the bucket, size the domain and the step, and check the case (:func:`check_case`)
+    before any engine runs it. ``bucket_mesh`` (vertices (n,3) [m], faces (m,3)) replaces the
+    class's bucket by a user's mesh in the body frame (origin at the hinge pin, x along the
+    floor to the cutting edge, y along the pin); full-width piles only."""
+    from ..dem.contact import rayleigh_time
+
+    slice_mode = pile.spec.slice_width is not None
+    clearance = (
+        pass_spec.edge_height
+        if pass_spec.edge_height is not None
+        else EDGE_HEIGHT_TO_RADIUS * pile.sphere_radius_min
+    )
+    if not 0.0 <= clearance < pile.sphere_radius_min:
+        raise InputError(
+            field="pass.edge_height",
+            value=clearance,
+            allowed=f"in [0, {pile.sphere_radius_min:.4g}) m, below the smallest sphere radius: a "
+            "cutting edge higher above the ground lets the bottom layer wedge under the lip "
+            "(particles trapped between bucket and ground)",
+        )
+    path = bucket_path(machine, trajectory, toe_x=pile.toe_x, gap=pass_spec.gap, edge_height=clearance)
+    bucket = machine.bucket
+    m = pile.material_for_run()
+    dt = dt_fraction * rayleigh_time(
+        pile.sphere_radius_min,
+        m.material.density_kg_m3,
+        m.material.shear_modulus_pa,
+        m.material.poisson_ratio,
+    )
+    check_case(machine, pile, path, dt, slice_mode)
+    body_pts = np.vstack([bucket.inner_profile, bucket._section["outer"]])
+    ext = float(np.max(np.linalg.norm(body_pts, axis=1)))
+    half = 0.5 * pile.width
+    x_lo = float(path.position[:, 0].min()) - ext - 0.2
+    z_hi = max(float(path.position[:, 2].max()) + ext + 0.5, 2.5 * pile.height)
+    if bucket_mesh is not None:
+        if slice_mode:
+            raise InputError(
+                field="bucket mesh",
+                value="a user's mesh",
+                allowed="a full-width pile (--full-width): a periodic slice needs the class's section",
+            )
+        verts, faces = (np.asarray(bucket_mesh[0], dtype=float), np.asarray(bucket_mesh[1], dtype=np.int64))
+    elif slice_mode:
+        margin = pile.particle_length
+        verts, faces = slice_mesh(bucket, -half - margin, half + margin)
+    else:
+        verts, faces = full_mesh(bucket)
+    _check_start_clear(pile, verts, faces, path)
+    return ShovelCase(
+        path,
+        verts,
+        faces,
+        np.array([x_lo, -half, -0.05]),
+        np.array([pile.back_x + 0.2, half, z_hi]),
+        dt,
+        relax_time,
+        clearance,
+        slice_mode,
+    )
+
+
+def _check_start_clear(pile: Pile, verts: np.ndarray, faces: np.ndarray, path: BucketPath) -> None:
+    """Refuse a bucket that starts inside the pile (particles overlapping the mesh explode)."""
+    from ..dem.mesh import mesh_candidates, transform_points
+
+    world = transform_points(verts, path.position[0], path.quaternion[0])
+    tris = np.ascontiguousarray(world[faces])
+    r_max = 0.5 * pile.particle_length  # a clump's spheres lie within half its length of its centre
+    offsets, _ = mesh_candidates(
+        np.ascontiguousarray(pile.positions), np.full(len(pile.positions), r_max), tris, 0.0
+    )
+    hits = int(np.count_nonzero(np.diff(offsets)))
+    if hits:
+        raise InputError(
+            field="trajectory",
+            value=f"{hits} particles touch the bucket at t = 0",
+            allowed="a start pose clear of the pile (particles overlapping the bucket at insertion "
+            "explode): start the path further back",
+        )
+
+
+def simulate(
+    machine: Any,
+    pile: Pile,
+    trajectory: Trajectory | None = None,
+    *,
+    pass_spec: PassSpec | None = None,
+    window: float = 0.1,
+    vtk_dir: Any = None,
+    vtk_every: float = 0.1,
+    threads: int | None = None,
+    progress: bool = True,
+    relax_time: float = 0.05,
+    sensor_every: int = 10,
+    probe_interval: float = 0.02,
+    bucket_mesh: tuple[np.ndarray, np.ndarray] | None = None,
+) -> ShovelResult:
     """Drive ``machine``'s bucket on ``trajectory`` (default: the standard pass) into ``pile``.
 
     Slice or full width follows the pile (``pile.spec.slice_width`` / ``full_width``). ``window``
     [s] of the shovel-force average; ``vtk_dir`` writes ParaView frames every ``vtk_every`` [s];
-    ``relax_time`` [s] lets the copied pile re-form its contacts before the bucket moves.
-    Returns a :class:`ShovelResult` (forces for the full bucket width).
+    ``relax_time`` [s] lets the copied pile re-form its contacts before the bucket moves;
+    ``bucket_mesh`` a user's bucket (see :func:`prepare_case`). Returns a
+    :class:`ShovelResult` (forces for the full bucket width).
     """
     from matplotlib.path import Path as MplPath
 
     from .. import dem
-    from ..bucket import cylinder_history
 
     t_wall = time.perf_counter()
     pass_spec = pass_spec or PassSpec()
-    slice_mode = pile.spec.slice_width is not None
     trajectory = trajectory if trajectory is not None else standard_pass(machine, pass_spec)
-    clearance = (pass_spec.edge_height if pass_spec.edge_height is not None
-                 else EDGE_HEIGHT_TO_RADIUS * pile.sphere_radius_min)
-    if not 0.0 <= clearance < pile.sphere_radius_min:
-        raise InputError(field="pass.edge_height", value=clearance,
-                         allowed=f"in [0, {pile.sphere_radius_min:.4g}) m, below the smallest sphere radius: a "
-                                 "cutting edge higher above the ground lets the bottom layer wedge under the lip "
-                                 "(particles trapped between bucket and ground)")
-    path = bucket_path(machine, trajectory, toe_x=pile.toe_x, gap=pass_spec.gap, edge_height=clearance)
-    bucket = machine.bucket
-    B = machine.bucket_width
-    coarse = material_for_scale(pile.material, pile.spec.scale)
-    objs = coarse.dem_objects()
-    # domain: from behind the bucket's start to the back wall, ground to above the highest pose
-    body_pts = np.vstack([bucket.inner_profile, bucket._section["outer"]])
-    ext = float(np.max(np.linalg.norm(body_pts, axis=1)))
-    x_lo = float(path.position[:, 0].min()) - ext - 0.2
-    z_hi = float(path.position[:, 2].max()) + ext + 0.5
-    half = 0.5 * pile.width
-    sim = dem.Simulation(dem.Box((x_lo, -half, -0.05), (pile.back_x + 0.2, half, max(z_hi, 2.5 * pile.height)),
-                                 periodic=(False, slice_mode, False)),
-                         seed=pile.spec.seed, threads=threads, failure_dir=vtk_dir, overlap_tolerance=0.25,
-                         sensor_every=sensor_every)
+    case = prepare_case(machine, pile, trajectory, pass_spec, relax_time=relax_time, bucket_mesh=bucket_mesh)
+    objs = pile.material_for_run().dem_objects()
+    sim = dem.Simulation(
+        dem.Box(case.box_lo, case.box_hi, periodic=(False, case.slice_mode, False)),
+        seed=pile.spec.seed,
+        threads=threads,
+        failure_dir=vtk_dir,
+        overlap_tolerance=0.25,
+        sensor_every=sensor_every,
+    )
     ore, steel = objs["material"], objs["wall_material"]
     sim.set_interaction(ore, ore, objs["interaction"])
     sim.set_interaction(ore, steel, objs["wall_interaction"])
     add_pile_walls(sim, pile.spec, objs, pile.back_x)
     place_pile(sim, pile)
-    dt = sim.dt_fraction * sim.rayleigh_time()
-    sim.dt = dt
-    check_case(machine, pile, path, dt, slice_mode)
-    if slice_mode:
-        margin = pile.particle_length
-        verts, faces = slice_mesh(bucket, -half - margin, half + margin)
-    else:
-        verts, faces = full_mesh(bucket)
-    shifted = BucketPath(path.time + relax_time, path.position, path.quaternion, path.bucket_angle, path.tip,
-                         path.insertion, path.start_x, path.z_shift)
-    wall = sim.add_mesh(verts, faces, steel, name="bucket", motion=shifted.motion(), reference_point=(0, 0, 0))
-    polygon = MplPath(payload_polygon(bucket))
-    floor_z = bucket.outer_floor_z
-    heel_x = float(bucket._profile["corner"][0])
-    probe = _Probe(max(1, int(round(probe_interval / dt))), path, relax_time, polygon,
-                   None if slice_mode else 0.5 * machine.config.bucket.inner_width,
-                   floor_z, float(bucket.cutting_edge[0]), heel_x)
+    sim.dt = case.dt
+    wall = sim.add_mesh(
+        case.vertices,
+        case.faces,
+        steel,
+        name="bucket",
+        motion=case.shifted_path().motion(),
+        reference_point=(0, 0, 0),
+    )
+    bucket = machine.bucket
+    probe = _Probe(
+        max(1, int(round(probe_interval / case.dt))),
+        case.path,
+        relax_time,
+        MplPath(payload_polygon(bucket)),
+        None if case.slice_mode else 0.5 * machine.config.bucket.inner_width,
+        bucket.outer_floor_z,
+        float(bucket.cutting_edge[0]),
+        float(bucket._profile["corner"][0]),
+    )
     sim.add_writer(probe)
     if vtk_dir is not None:
         sim.add_writer(dem.VTKWriter(vtk_dir, every_time=vtk_every, prefix="shovel"))
-    duration = relax_time + trajectory.duration
     steps0 = sim.step_count
     sim.run(relax_time, progress=False)
     wall.history.clear()
     sim.run(trajectory.duration, progress=progress)
-    steps = sim.step_count - steps0
-    wall_run = time.perf_counter() - t_wall
-
-    # ---------------------------------------------------------------- series
     h = wall.history
-    t = h.time - relax_time
-    keep = t >= 0.0
-    t, F, M = t[keep], h.force[keep], h.torque[keep]
+    run = {
+        "particles": len(sim.particles),
+        "spheres": int(sim.spheres.radii.shape[0]),
+        "steps": int(sim.step_count - steps0),
+        "wall_time_s": time.perf_counter() - t_wall,
+        "removed": int(sim.removed_count),
+        "trapped_max": int(max(probe.trapped)) if probe.trapped else 0,
+    }
+    return assemble(
+        machine,
+        pile,
+        case,
+        trajectory,
+        h.time - relax_time,
+        h.force,
+        h.torque,
+        np.asarray(probe.time),
+        np.asarray(probe.payload),
+        run,
+        window=window,
+        final_positions=sim.spheres.positions,
+        final_radii=sim.spheres.radii,
+    )
+
+
+def assemble(
+    machine: Any,
+    pile: Pile,
+    case: ShovelCase,
+    trajectory: Trajectory,
+    time_s: np.ndarray,
+    force: np.ndarray,
+    torque: np.ndarray,
+    payload_time: np.ndarray,
+    payload: np.ndarray,
+    run: dict[str, Any],
+    *,
+    window: float,
+    final_positions: np.ndarray,
+    final_radii: np.ndarray,
+) -> ShovelResult:
+    """Turn an engine's bucket sensor (``time_s`` (k,) [s] on the pass clock, ``force`` (k,3)
+    [N], ``torque`` (k,3) [N m] about the hinge pin, world axes, for the simulated width) and
+    payload samples [kg] into a :class:`ShovelResult` (full-width forces, smoothing, side
+    plates, cylinder statics, peaks). ``run`` holds the engine's counts: particles, spheres,
+    steps, wall_time_s, removed, trapped_max."""
+    from ..bucket import cylinder_history
+
+    path, bucket, B = case.path, machine.bucket, machine.bucket_width
+    slice_mode = case.slice_mode
+    keep = time_s >= 0.0
+    t, F, M = time_s[keep], force[keep], torque[keep]
+    if t.size < 2:
+        raise InputError(
+            field="trajectory", value=f"{t.size} force samples", allowed="a pass of at least 2 samples"
+        )
     at = trajectory.at(t)
     angle = np.interp(t, path.time, path.bucket_angle)
     insertion = np.interp(t, path.time, path.insertion)
@@ -299,68 +547,113 @@ def simulate(machine: Any, pile: Pile, trajectory: Trajectory | None = None, *,
     side = np.zeros(len(t))
     notes = list(pile.notes)
     if slice_mode:
-        sf, sm = _side_plates(machine, pile, path, t, objs)
+        sf, sm = _side_plates(machine, pile, path, t)
         F_full[:, 0] += sf[:, 0]
         F_full[:, 2] += sf[:, 1]
         M_full[:, 1] -= sm  # planar counter-clockwise moment m is -M_y
         side = -sf[:, 0]
-    n_win = max(1, int(round(window / max(np.median(np.diff(t)), 1e-12)))) if len(t) > 1 else 1
-    Fs, Ms = np.column_stack([smooth(F_full[:, k], n_win) for k in range(3)]), \
-        np.column_stack([smooth(M_full[:, k], n_win) for k in range(3)])
+    n_win = max(1, int(round(window / max(float(np.median(np.diff(t))), 1e-12))))
+    Fs = np.column_stack([smooth(F_full[:, k], n_win) for k in range(3)])
+    Ms = np.column_stack([smooth(M_full[:, k], n_win) for k in range(3)])
     cyl = cylinder_history(machine, t, at["lift_stroke"], at["tilt_stroke"], Fs, Ms)
-    payload = np.interp(t, np.asarray(probe.time), np.asarray(probe.payload) * factor) if probe.time else \
-        np.zeros(len(t))
+    has_payload = payload_time.size > 0
+    pay = np.interp(t, payload_time, payload * factor) if has_payload else np.full(len(t), np.nan)
     series = {
-        "time_s": t, "travel_m": at["travel"], "lift_stroke_m": at["lift_stroke"],
-        "tilt_stroke_m": at["tilt_stroke"], "insertion_depth_m": insertion, "bucket_angle_rad": angle,
-        "fx_N": F_full[:, 0], "fy_N": F_full[:, 1], "fz_N": F_full[:, 2],
-        "mx_Nm": M_full[:, 0], "my_Nm": M_full[:, 1], "mz_Nm": M_full[:, 2],
-        "shovel_force_raw_N": -F_full[:, 0], "shovel_force_N": -Fs[:, 0], "vertical_force_N": Fs[:, 2],
-        "hinge_torque_Nm": -Ms[:, 1], "side_plate_force_N": side, "payload_kg": payload,
-        "lift_force_N": cyl["lift_force_N"], "tilt_force_N": cyl["tilt_force_N"],
-        "lift_pressure_Pa": cyl["lift_pressure_Pa"], "tilt_pressure_Pa": cyl["tilt_pressure_Pa"],
+        "time_s": t,
+        "travel_m": at["travel"],
+        "lift_stroke_m": at["lift_stroke"],
+        "tilt_stroke_m": at["tilt_stroke"],
+        "insertion_depth_m": insertion,
+        "bucket_angle_rad": angle,
+        "fx_N": F_full[:, 0],
+        "fy_N": F_full[:, 1],
+        "fz_N": F_full[:, 2],
+        "mx_Nm": M_full[:, 0],
+        "my_Nm": M_full[:, 1],
+        "mz_Nm": M_full[:, 2],
+        "shovel_force_raw_N": -F_full[:, 0],
+        "shovel_force_N": -Fs[:, 0],
+        "vertical_force_N": Fs[:, 2],
+        "hinge_torque_Nm": -Ms[:, 1],
+        "side_plate_force_N": side,
+        "payload_kg": pay,
+        "lift_force_N": cyl["lift_force_N"],
+        "tilt_force_N": cyl["tilt_force_N"],
+        "lift_pressure_Pa": cyl["lift_pressure_Pa"],
+        "tilt_pressure_Pa": cyl["tilt_pressure_Pa"],
     }
     fpk, ipk = peak(series["shovel_force_N"])
     _, ilift = peak(np.abs(series["lift_force_N"]))
     _, itilt = peak(np.abs(series["tilt_force_N"]))
     lag = min(abs(t[ilift] - t[ipk]), abs(t[itilt] - t[ipk]))
-    final_payload = float(np.mean(probe.payload[-3:]) * factor) if probe.payload else 0.0
+    final_payload = float(np.mean(payload[-3:]) * factor) if has_payload else float("nan")
     heaped = bucket.capacity.heaped_m3
-    trapped = int(max(probe.trapped)) if probe.trapped else 0
-    if trapped:
-        notes.append(f"up to {trapped} spheres were caught under the bucket floor (cutting edge "
-                     f"{clearance:.3g} m above ground)")
-    n_sph = int(sim.spheres.radii.shape[0])
+    if run.get("trapped_max"):
+        notes.append(
+            f"up to {run['trapped_max']} spheres were caught under the bucket floor (cutting edge "
+            f"{case.edge_height:.3g} m above ground)"
+        )
+    wall_time = float(run["wall_time_s"])
     summary = ShovelSummary(
-        machine=machine.name, mode="slice" if slice_mode else "full", scale=pile.spec.scale,
-        slice_width_m=pile.spec.slice_width, bucket_width_m=B,
-        peak_shovel_force_N=fpk, peak_time_s=float(t[ipk]), peak_insertion_depth_m=float(insertion[ipk]),
+        machine=machine.name,
+        mode="slice" if slice_mode else "full",
+        scale=pile.spec.scale,
+        slice_width_m=pile.spec.slice_width,
+        bucket_width_m=B,
+        peak_shovel_force_N=fpk,
+        peak_time_s=float(t[ipk]),
+        peak_insertion_depth_m=float(insertion[ipk]),
         peak_vertical_force_N=float(np.max(np.abs(series["vertical_force_N"]))),
         peak_hinge_torque_Nm=float(np.max(np.abs(series["hinge_torque_Nm"]))),
-        max_insertion_depth_m=float(insertion.max()), payload_kg=final_payload,
-        fill_factor=final_payload / (pile.bulk_density * heaped) if math.isfinite(pile.bulk_density) else math.nan,
+        max_insertion_depth_m=float(insertion.max()),
+        payload_kg=final_payload,
+        fill_factor=final_payload / (pile.bulk_density * heaped)
+        if math.isfinite(pile.bulk_density)
+        else math.nan,
         heaped_capacity_m3=heaped,
         peak_lift_force_N=float(np.max(np.abs(cyl["lift_force_N"]))),
         peak_tilt_force_N=float(np.max(np.abs(cyl["tilt_force_N"]))),
         peak_lift_pressure_Pa=float(np.max(np.abs(cyl["lift_pressure_Pa"]))),
         peak_tilt_pressure_Pa=float(np.max(np.abs(cyl["tilt_pressure_Pa"]))),
-        peak_lift_time_s=float(t[ilift]), peak_tilt_time_s=float(t[itilt]), cylinder_peak_lag_s=float(lag),
-        window_s=float(window), particles=len(sim.particles), spheres=n_sph, steps=int(steps), dt_s=dt,
-        simulated_time_s=float(duration), wall_time_s=wall_run,
-        particle_steps_per_s=n_sph * steps / max(wall_run, 1e-9), removed=int(sim.removed_count),
-        trapped_max=trapped, pile_from_cache=pile.from_cache, pile_wall_time_s=pile.wall_time,
-        notes=tuple(notes))
+        peak_lift_time_s=float(t[ilift]),
+        peak_tilt_time_s=float(t[itilt]),
+        cylinder_peak_lag_s=float(lag),
+        window_s=float(window),
+        particles=int(run["particles"]),
+        spheres=int(run["spheres"]),
+        steps=int(run["steps"]),
+        dt_s=case.dt,
+        simulated_time_s=float(case.relax_time + trajectory.duration),
+        wall_time_s=wall_time,
+        particle_steps_per_s=run["spheres"] * run["steps"] / max(wall_time, 1e-9),
+        removed=int(run.get("removed", 0)),
+        trapped_max=int(run.get("trapped_max", 0)),
+        pile_from_cache=pile.from_cache,
+        pile_wall_time_s=pile.wall_time,
+        notes=tuple(notes),
+    )
     end_angle = float(path.bucket_angle[-1])
     c, s = math.cos(end_angle), math.sin(end_angle)
     outline = np.vstack([bucket._section["inner"], bucket._section["outer"][::-1]])
-    outline_world = np.column_stack([path.position[-1, 0] + c * outline[:, 0] - s * outline[:, 1],
-                                     path.position[-1, 2] + s * outline[:, 0] + c * outline[:, 1]])
-    return ShovelResult(summary=summary, series=series, pile=pile, path=path, trajectory=trajectory,
-                        final_positions=sim.spheres.positions, final_radii=sim.spheres.radii,
-                        bucket_outline=outline_world)
+    outline_world = np.column_stack(
+        [
+            path.position[-1, 0] + c * outline[:, 0] - s * outline[:, 1],
+            path.position[-1, 2] + s * outline[:, 0] + c * outline[:, 1],
+        ]
+    )
+    return ShovelResult(
+        summary=summary,
+        series=series,
+        pile=pile,
+        path=path,
+        trajectory=trajectory,
+        final_positions=final_positions,
+        final_radii=final_radii,
+        bucket_outline=outline_world,
+    )
 
 
-def _side_plates(machine: Any, pile: Pile, path: BucketPath, t: np.ndarray, objs: dict[str, Any]):
+def _side_plates(machine: Any, pile: Pile, path: BucketPath, t: np.ndarray):
     """Side-plate load (T,2) [N] and planar moment (T,) [N m] at times ``t`` (slice mode)."""
     bucket = machine.bucket
     outline = np.vstack([bucket._section["inner"], bucket.strike_line(8)[::-1][1:-1]])
@@ -374,8 +667,19 @@ def _side_plates(machine: Any, pile: Pile, path: BucketPath, t: np.ndarray, objs
     hz = np.interp(tt, path.time, path.position[:, 2])
     ang = np.interp(tt, path.time, path.bucket_angle)
     mu_w = float(pile.material.wall.static_friction)
-    f, m = side_plate_load(pts, area, edge_line, ds, machine.config.bucket.plate_thickness, hx, hz, ang,
-                           pile.surface_height, pile.bulk_density if math.isfinite(pile.bulk_density) else 0.0,
-                           pile.face_angle_deg if math.isfinite(pile.face_angle_deg) else pile.target_face_angle_deg,
-                           mu_w, 0.02)
+    f, m = side_plate_load(
+        pts,
+        area,
+        edge_line,
+        ds,
+        machine.config.bucket.plate_thickness,
+        hx,
+        hz,
+        ang,
+        pile.surface_height,
+        pile.bulk_density if math.isfinite(pile.bulk_density) else 0.0,
+        pile.face_angle_deg if math.isfinite(pile.face_angle_deg) else pile.target_face_angle_deg,
+        mu_w,
+        0.02,
+    )
     return (np.column_stack([np.interp(t, tt, f[:, 0]), np.interp(t, tt, f[:, 1])]), np.interp(t, tt, m))

@@ -1,0 +1,62 @@
+"""The shovel stage of ``wheelloader demo``: the 5 t standard pass in the calibrated material.
+
+The calibrated material of the demo's calibration stage (or the bundled crushed ore) is
+built into the class's default pile (periodic slice, coarse-grained) and the 5 t bucket is
+driven through it on the standard S1 pass; the peak shovel force is set beside the
+empirical Eq. 1 with the paper's 5 t calibration (K = 4.7318, k = 1.013: 160 kN measured).
+Files under ``out_dir/shovel/``. Units: SI (kN only in the headline).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..results import Result
+
+__all__ = ["ShovelDemoResult", "demo_stage"]
+
+#: The paper's 5 t calibration of Eq. 1 (PAPER section 3): measured 160 kN.
+PAPER_5T_FORCE_N = 160e3
+
+
+@dataclass(frozen=True)
+class ShovelDemoResult(Result):
+    """What the shovel stage found (SI units): the DEM summary, the paper's measured force."""
+
+    material_file: str
+    summary: dict[str, Any]
+    paper_measured_force_N: float
+    dem_over_measured: float
+    files: dict[str, str]
+    headline: str
+
+
+def demo_stage(
+    out_dir: Path, quick: bool = False, material_file: str | Path | None = None, threads: int | None = None
+) -> ShovelDemoResult:
+    """Run the 5 t standard pass (``quick``: coarser particles, s = 6) and write its files."""
+    import importlib.resources
+
+    from ..bucket import load_class
+    from ..calibration.material import load_bulk_material
+    from . import build_pile, default_pile_spec, simulate
+    from .output import write_outputs
+
+    out = Path(out_dir) / "shovel"
+    if material_file is None:
+        material_file = importlib.resources.files("wheelloader") / "data" / "materials" / "ore.yaml"
+    material = load_bulk_material(material_file)
+    machine = load_class("5t")
+    spec = default_pile_spec(machine, material, scale=6.0 if quick else 4.0)
+    pile = build_pile(spec, material, cache_dir=Path(out_dir) / "pile-cache", threads=threads, progress=False)
+    result = simulate(machine, pile, threads=threads, progress=False)
+    files = write_outputs(result, out)
+    s = result.summary
+    ratio = s.peak_shovel_force_N / PAPER_5T_FORCE_N
+    headline = (
+        f"5 t pass: peak shovel force {s.peak_shovel_force_N / 1e3:.0f} kN at "
+        f"{s.peak_insertion_depth_m:.2f} m (paper measured 160 kN), payload {s.payload_kg / 1e3:.2f} t"
+    )
+    return ShovelDemoResult(str(material_file), s.to_dict(), PAPER_5T_FORCE_N, ratio, files, headline)
