@@ -59,7 +59,6 @@ __all__ = [
     "SERIES_COLUMNS",
 ]
 
-#: Columns of the time-series table (SI units).
 SERIES_COLUMNS = (
     "time_s",
     "travel_m",
@@ -84,6 +83,7 @@ SERIES_COLUMNS = (
     "lift_pressure_Pa",
     "tilt_pressure_Pa",
 )
+"""Columns of the time-series table ``timeseries.csv`` / ``.parquet`` (SI units, as named)."""
 
 #: Smallest plate thickness over the smallest sphere radius: a sphere whose overlap with one
 #: plate surface reached the thickness would meet the other surface (tunnelling).
