@@ -152,6 +152,7 @@ def _engine_version() -> str:
     from ..dem import _cache
 
     h = hashlib.sha256(str(getattr(wheelloader, "__version__", "0")).encode())
+    h.update(Path(__file__).read_bytes())  # the pile-building code itself
     for src in sorted(_cache._SOURCES):
         p = Path(_cache.__file__).with_name(src) if not Path(src).is_absolute() else Path(src)
         if p.exists():
@@ -484,14 +485,23 @@ def build_pile(
     meas = _measure(sim2, spec, toe_x, back_x, length)
     if not (st1.settled and st2.settled):
         notes.append("the pile did not reach the kinetic-energy threshold within max_settle_time")
+    # trim the runout: particles that rolled out in front of the toe would lie under the
+    # bucket's floor at its start (they are on the ground; nothing rests on them)
+    pos2 = sim2.particles.positions
+    front = pos2[:, 0] >= toe_x
+    if not np.all(front):
+        notes.append(
+            f"{int(np.count_nonzero(~front))} particles that ran out in front of the toe were removed"
+        )
+    n_sph = sim2.spheres.radii.shape[0] // max(len(sim2.particles), 1)
     pile = Pile(
         spec=spec,
         material=material,
         key=key,
-        positions=sim2.particles.positions,
-        orientations=sim2.particles.orientations,
-        scales=_scales(sim2),
-        masses=sim2.particles.masses,
+        positions=pos2[front],
+        orientations=sim2.particles.orientations[front],
+        scales=_scales(sim2)[front],
+        masses=sim2.particles.masses[front],
         toe_x=toe_x,
         crest_x=crest_x,
         back_x=back_x,
@@ -499,8 +509,8 @@ def build_pile(
         bulk_density=meas["bulk_density"],
         face_angle_deg=meas["face_angle_deg"],
         target_face_angle_deg=target_angle,
-        particle_count=len(sim2.particles),
-        sphere_count=int(sim2.spheres.radii.shape[0]),
+        particle_count=int(np.count_nonzero(front)),
+        sphere_count=int(np.count_nonzero(front)) * int(n_sph),
         particle_length=length,
         sphere_radius_min=float(sim2.spheres.radii.min()),
         settle_time=st1.time + st2.time,
@@ -591,18 +601,21 @@ def default_pile_spec(machine: Any, material: Any, *, full: bool = False, scale:
     """The pile a class's standard pass runs in (SI units): a heap high enough to bury the
     bucket at the insertion depth L = k L1 (height 1.15 L tan(face), at most 3 m), long
     enough behind the crest for the bucket (0.8 m beyond L: the crowd swings the cutting edge
-    forward), a 0.3 m periodic slice (or, with
+    forward), a periodic slice of 0.3 m or four particle lengths if wider (or, with
     ``full``, the bucket width plus side plates and six particle lengths each side)."""
     from .path import PassSpec
 
     angle = _face_angle_target(PileSpec(slice_width=0.3), material)[0]
     tan = math.tan(math.radians(angle))
     depth = PassSpec().k_insertion * machine.bucket_depth
-    height = min(round(1.15 * depth * tan / 0.05) * 0.05, 3.0)
+    height = round(min(round(1.15 * depth * tan / 0.05) * 0.05, 3.0), 3)
     crest = height / tan
     behind = max(0.8, depth + 0.8 - crest)
     length = 3.4 * material.particle.sphere_radius_m * scale * material.particle.scale_high
-    width = dict(slice_width=0.3, full_width=None)
+    # at least 0.3 m and four particle lengths (the narrowest slice the pile accepts)
+    width = dict(
+        slice_width=round(max(0.3, math.ceil(4.0 * length / 0.05 - 1e-9) * 0.05), 3), full_width=None
+    )
     if full:
         b = machine.config.bucket
         width = dict(

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..errors import InputError
 from .path import PassSpec, Trajectory, standard_pass
-from .simulate import ShovelResult, assemble, prepare_case
+from .simulate import ShovelResult, assemble, prepare_case, start_clearance
 
 __all__ = ["simulate_liggghts", "liggghts_case"]
 
@@ -121,7 +121,7 @@ def simulate_liggghts(
     from .measure import payload_mass
     from .path import payload_polygon
 
-    pass_spec = pass_spec or PassSpec()
+    pass_spec = start_clearance(pass_spec or PassSpec(), pile)
     trajectory = trajectory if trajectory is not None else standard_pass(machine, pass_spec)
     case = prepare_case(machine, pile, trajectory, pass_spec, relax_time=relax_time)
     lcase = liggghts_case(pile, case, sensor_every=sensor_every)

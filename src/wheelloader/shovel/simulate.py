@@ -49,6 +49,7 @@ from .path import (
 from .pile import Pile, add_pile_walls, place_pile
 
 __all__ = [
+    "start_clearance",
     "ShovelResult",
     "ShovelSummary",
     "ShovelCase",
@@ -371,7 +372,10 @@ def prepare_case(
             )
         verts, faces = (np.asarray(bucket_mesh[0], dtype=float), np.asarray(bucket_mesh[1], dtype=np.int64))
     elif slice_mode:
-        margin = pile.particle_length
+        # clump spheres stick out of the period (their bodies are wrapped, not each sphere):
+        # the section reaches a particle length beyond it; plain spheres wrap one by one and
+        # the section spans the period exactly (as LIGGGHTS needs its mesh inside the box)
+        margin = pile.particle_length if pile.material.particle.shape != "sphere" else 0.0
         verts, faces = slice_mesh(bucket, -half - margin, half + margin)
     else:
         verts, faces = full_mesh(bucket)
@@ -387,6 +391,15 @@ def prepare_case(
         clearance,
         slice_mode,
     )
+
+
+def start_clearance(pass_spec: PassSpec, pile: Pile) -> PassSpec:
+    """The pass with its start gap [m] widened to 0.75 particle lengths if it is narrower: the
+    cutting edge must start clear of the toe's particles."""
+    import dataclasses
+
+    gap = max(pass_spec.gap, 0.75 * pile.particle_length)
+    return pass_spec if gap == pass_spec.gap else dataclasses.replace(pass_spec, gap=gap)
 
 
 def _check_start_clear(pile: Pile, verts: np.ndarray, faces: np.ndarray, path: BucketPath) -> None:
@@ -438,7 +451,7 @@ def simulate(
     from .. import dem
 
     t_wall = time.perf_counter()
-    pass_spec = pass_spec or PassSpec()
+    pass_spec = start_clearance(pass_spec or PassSpec(), pile)
     trajectory = trajectory if trajectory is not None else standard_pass(machine, pass_spec)
     case = prepare_case(machine, pile, trajectory, pass_spec, relax_time=relax_time, bucket_mesh=bucket_mesh)
     objs = pile.material_for_run().dem_objects()
