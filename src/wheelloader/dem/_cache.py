@@ -2,8 +2,8 @@
 
 Numba keys a cached function on its own source file only. The time-step loop in
 ``_kernels.py`` compiles in code from ``contact.py``, ``mesh.py``, ``_mesh_kernels.py``,
-``_contact_kernels.py``, ``_neighbour_kernels.py``, ``_integrate_kernels.py`` and the
-containers of ``state.py``;
+``_contact_kernels.py``, ``_neighbour_kernels.py``, ``_integrate_kernels.py``,
+``_row_kernels.py`` and the containers of ``state.py``;
 after one of those changes numba would happily load a stale loop. At import we hash the
 sources and, if the hash differs from the stamp saved last time, delete the cached
 ``_kernels`` / ``_mesh_kernels`` entries so they are rebuilt.
@@ -22,6 +22,7 @@ _SOURCES = (
     "_contact_kernels.py",
     "_neighbour_kernels.py",
     "_integrate_kernels.py",
+    "_row_kernels.py",
     "state.py",
     "contact.py",
     "mesh.py",
@@ -33,6 +34,7 @@ _CACHED_MODULES = (
     "_contact_kernels.",
     "_neighbour_kernels.",
     "_integrate_kernels.",
+    "_row_kernels.",
 )
 
 

@@ -16,6 +16,7 @@ import numpy as np
 from numba import njit, prange
 
 from ._contact_kernels import quat_to_matrix
+from ._row_kernels import add_row3, set_row3
 
 ERR_NONFINITE = 1
 ERR_MOVED_TOO_FAR = 2
@@ -139,12 +140,8 @@ def reduce_bodies(b_pos, b_start, s_pos, s_force, s_torque, b_force, b_torque, T
     nb = b_pos.shape[0]
     for t in prange(T):
         for b in range((nb * t) // T, (nb * (t + 1)) // T):
-            fx = 0.0
-            fy = 0.0
-            fz = 0.0
-            tx = 0.0
-            ty = 0.0
-            tz = 0.0
+            set_row3(b_force, b, 0.0, 0.0, 0.0)
+            set_row3(b_torque, b, 0.0, 0.0, 0.0)
             for s in range(b_start[b], b_start[b + 1]):
                 rx = s_pos[s, 0] - b_pos[b, 0]
                 ry = s_pos[s, 1] - b_pos[b, 1]
@@ -152,18 +149,11 @@ def reduce_bodies(b_pos, b_start, s_pos, s_force, s_torque, b_force, b_torque, T
                 sfx = s_force[s, 0]
                 sfy = s_force[s, 1]
                 sfz = s_force[s, 2]
-                fx += sfx
-                fy += sfy
-                fz += sfz
-                tx += s_torque[s, 0] + ry * sfz - rz * sfy
-                ty += s_torque[s, 1] + rz * sfx - rx * sfz
-                tz += s_torque[s, 2] + rx * sfy - ry * sfx
-            b_force[b, 0] = fx
-            b_force[b, 1] = fy
-            b_force[b, 2] = fz
-            b_torque[b, 0] = tx
-            b_torque[b, 1] = ty
-            b_torque[b, 2] = tz
+                add_row3(b_force, b, sfx, sfy, sfz)
+                add_row3(
+                    b_torque, b, s_torque[s, 0] + ry * sfz - rz * sfy, s_torque[s, 1] + rz * sfx - rx * sfz,
+                    s_torque[s, 2] + rx * sfy - ry * sfx,
+                )
 
 
 @njit(parallel=True, cache=True)

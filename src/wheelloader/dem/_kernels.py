@@ -40,7 +40,8 @@ from ._integrate_kernels import (
     ERR_NONFINITE,
     _half_kick,
 )
-from ._neighbour_kernels import CONTACT_COST, _min_image, build_neighbour_list, chunk_bounds
+from ._neighbour_kernels import CONTACT_COST, _axes, _separation, build_neighbour_list, chunk_bounds
+from ._row_kernels import add_row3, set_row3
 from .contact import ROLL_CDT, damping_prefactors, hertz_mindlin_law, rolling_torque, rolling_torque_cdt
 from .state import PairFactors, PairScratch
 
@@ -118,6 +119,32 @@ def _col(c, f):
     return c + np.uint64(f * PAIR_BLOCK)
 
 
+@njit(inline="always", cache=True)
+def _get3(X, c, f):
+    """Entry c of the three consecutive scratch columns f, f + 1, f + 2 (e.g. a 3-vector)."""
+    return X[_col(c, f)], X[_col(c, f + 1)], X[_col(c, f + 2)]
+
+
+@njit(inline="always", cache=True)
+def _put3(X, c, f, x, y, z):
+    """Write x, y, z to entry c of the three consecutive scratch columns f, f + 1, f + 2."""
+    X[_col(c, f)] = x
+    X[_col(c, f + 1)] = y
+    X[_col(c, f + 2)] = z
+
+
+@njit(inline="always", cache=True)
+def _put_factors(X, c, f, tab, fac, m1, m2):
+    """Write E* [Pa], G* [Pa], mu_s, c_n, ratio_t and the CDT mu_r of the material pair (m1, m2)
+    to entry c of the six consecutive scratch columns from f (PI_ESTAR or WI_ESTAR on)."""
+    X[_col(c, f)] = tab.e_star[m1, m2]
+    X[_col(c, f + 1)] = tab.g_star[m1, m2]
+    X[_col(c, f + 2)] = tab.mu_s[m1, m2]
+    X[_col(c, f + 3)] = fac.c_n[m1, m2]
+    X[_col(c, f + 4)] = fac.ratio_t[m1, m2]
+    X[_col(c, f + 5)] = fac.mu_cdt[m1, m2]
+
+
 @njit(cache=True)
 def pair_scratch(T):
     """Per-thread scratch of :func:`pair_forces`: gathered inputs, results, (i, j, slot) of the
@@ -153,17 +180,11 @@ def _contact_block(X, Y, nct, dt):
     """
     for c0 in range(nct):
         c = np.uint64(c0)
-        dx = X[_col(c, PI_DX)]
-        dy = X[_col(c, PI_DY)]
-        dz = X[_col(c, PI_DZ)]
+        dx, dy, dz = _get3(X, c, PI_DX)
         ri = X[_col(c, PI_RI)]
         rj = X[_col(c, PI_RJ)]
-        oix = X[_col(c, PI_WIX)]
-        oiy = X[_col(c, PI_WIY)]
-        oiz = X[_col(c, PI_WIZ)]
-        ojx = X[_col(c, PI_WJX)]
-        ojy = X[_col(c, PI_WJY)]
-        ojz = X[_col(c, PI_WJZ)]
+        oix, oiy, oiz = _get3(X, c, PI_WIX)
+        ojx, ojy, ojz = _get3(X, c, PI_WJX)
         mei = X[_col(c, PI_MI)]
         mej = X[_col(c, PI_MJ)]
         iei = X[_col(c, PI_II)]
@@ -200,21 +221,11 @@ def _contact_block(X, Y, nct, dt):
             oix - ojx, oiy - ojy, oiz - ojz, nx, ny, nz, X[_col(c, PI_MU_CDT)] * fe * r_star,
             iei * iej, iei + iej, dt,
         )
-        Y[_col(c, PO_FX)] = fx
-        Y[_col(c, PO_FY)] = fy
-        Y[_col(c, PO_FZ)] = fz
-        Y[_col(c, PO_TIX)] = rx - ai * cx
-        Y[_col(c, PO_TIY)] = ry - ai * cy
-        Y[_col(c, PO_TIZ)] = rz - ai * cz
-        Y[_col(c, PO_TJX)] = -rx - aj * cx
-        Y[_col(c, PO_TJY)] = -ry - aj * cy
-        Y[_col(c, PO_TJZ)] = -rz - aj * cz
-        Y[_col(c, PO_HX)] = hx
-        Y[_col(c, PO_HY)] = hy
-        Y[_col(c, PO_HZ)] = hz
-        Y[_col(c, PO_FN)] = fn
-        Y[_col(c, PO_FE)] = fe
-        Y[_col(c, PO_KN)] = kn
+        _put3(Y, c, PO_FX, fx, fy, fz)
+        _put3(Y, c, PO_TIX, rx - ai * cx, ry - ai * cy, rz - ai * cz)
+        _put3(Y, c, PO_TJX, -rx - aj * cx, -ry - aj * cy, -rz - aj * cz)
+        _put3(Y, c, PO_HX, hx, hy, hz)
+        _put3(Y, c, PO_FN, fn, fe, kn)
 
 
 @njit(fastmath=_FASTMATH, cache=True)
@@ -231,18 +242,7 @@ def _gather_block(sph, nl, dom, tab, fac, X, I, i, k, row_stop):
     """
     pos, vel, omg, rad, mat, meff, ieff = sph.pos, sph.vel, sph.omg, sph.rad, sph.mat, sph.meff, sph.ieff
     off, nb_j, ht = nl.off, nl.j, nl.ht
-    periodic, length, inv_length = dom.periodic, dom.length, dom.inv_length
-    t_estar, t_gstar, t_mus = tab.e_star, tab.g_star, tab.mu_s
-    t_cn, t_gt, t_mucdt = fac.c_n, fac.ratio_t, fac.mu_cdt
-    px = periodic[0]
-    py = periodic[1]
-    pz = periodic[2]
-    lx = length[0]
-    ly = length[1]
-    lz = length[2]
-    ilx = inv_length[0]
-    ily = inv_length[1]
-    ilz = inv_length[2]
+    axes = _axes(dom)
     nct = 0
     nfree = 0
     while i < row_stop and nct < PAIR_BLOCK and nfree < PAIR_BLOCK:
@@ -255,21 +255,15 @@ def _gather_block(sph, nl, dom, tab, fac, X, I, i, k, row_stop):
         while k < row_end and nct < PAIR_BLOCK and nfree < PAIR_BLOCK:
             ku = np.uint64(k)
             j = np.uint64(nb_j[ku])
-            dx = _min_image(xi - pos[j, 0], px, lx, ilx)
-            dy = _min_image(yi - pos[j, 1], py, ly, ily)
-            dz = _min_image(zi - pos[j, 2], pz, lz, ilz)
+            dx, dy, dz = _separation(xi, yi, zi, pos, j, axes)
             rj = rad[j]
             rsum = ri + rj
             touching = dx * dx + dy * dy + dz * dz < rsum * rsum
             c = np.uint64(nct)
-            X[_col(c, PI_DX)] = dx
-            X[_col(c, PI_DY)] = dy
-            X[_col(c, PI_DZ)] = dz
+            _put3(X, c, PI_DX, dx, dy, dz)
             X[_col(c, PI_RI)] = ri
             X[_col(c, PI_RJ)] = rj
-            I[_col(c, IX_I)] = iu
-            I[_col(c, IX_J)] = j
-            I[_col(c, IX_SLOT)] = ku
+            _put3(I, c, IX_I, iu, j, ku)
             I[_col(np.uint64(nfree), IX_FREE)] = ku
             nct += touching
             nfree += 1 - touching
@@ -278,39 +272,19 @@ def _gather_block(sph, nl, dom, tab, fac, X, I, i, k, row_stop):
             i += 1
     # pairs out of contact start afresh when they touch again
     for q0 in range(nfree):
-        kf = I[_col(np.uint64(q0), IX_FREE)]
-        ht[kf, 0] = 0.0
-        ht[kf, 1] = 0.0
-        ht[kf, 2] = 0.0
+        set_row3(ht, I[_col(np.uint64(q0), IX_FREE)], 0.0, 0.0, 0.0)
     for c0 in range(nct):
         c = np.uint64(c0)
-        iu = I[_col(c, IX_I)]
-        j = I[_col(c, IX_J)]
-        ku = I[_col(c, IX_SLOT)]
-        mi = np.uint64(mat[iu])
-        mj = np.uint64(mat[j])
-        X[_col(c, PI_VX)] = vel[iu, 0] - vel[j, 0]
-        X[_col(c, PI_VY)] = vel[iu, 1] - vel[j, 1]
-        X[_col(c, PI_VZ)] = vel[iu, 2] - vel[j, 2]
-        X[_col(c, PI_WIX)] = omg[iu, 0]
-        X[_col(c, PI_WIY)] = omg[iu, 1]
-        X[_col(c, PI_WIZ)] = omg[iu, 2]
-        X[_col(c, PI_WJX)] = omg[j, 0]
-        X[_col(c, PI_WJY)] = omg[j, 1]
-        X[_col(c, PI_WJZ)] = omg[j, 2]
+        iu, j, ku = _get3(I, c, IX_I)
+        _put3(X, c, PI_VX, vel[iu, 0] - vel[j, 0], vel[iu, 1] - vel[j, 1], vel[iu, 2] - vel[j, 2])
+        _put3(X, c, PI_WIX, omg[iu, 0], omg[iu, 1], omg[iu, 2])
+        _put3(X, c, PI_WJX, omg[j, 0], omg[j, 1], omg[j, 2])
         X[_col(c, PI_MI)] = meff[iu]
         X[_col(c, PI_MJ)] = meff[j]
         X[_col(c, PI_II)] = ieff[iu]
         X[_col(c, PI_IJ)] = ieff[j]
-        X[_col(c, PI_HX)] = ht[ku, 0]
-        X[_col(c, PI_HY)] = ht[ku, 1]
-        X[_col(c, PI_HZ)] = ht[ku, 2]
-        X[_col(c, PI_ESTAR)] = t_estar[mi, mj]
-        X[_col(c, PI_GSTAR)] = t_gstar[mi, mj]
-        X[_col(c, PI_MUS)] = t_mus[mi, mj]
-        X[_col(c, PI_CN)] = t_cn[mi, mj]
-        X[_col(c, PI_RATIO_T)] = t_gt[mi, mj]
-        X[_col(c, PI_MU_CDT)] = t_mucdt[mi, mj]
+        _put3(X, c, PI_HX, ht[ku, 0], ht[ku, 1], ht[ku, 2])
+        _put_factors(X, c, PI_ESTAR, tab, fac, np.uint64(mat[iu]), np.uint64(mat[j]))
     return nct, i, k
 
 
@@ -321,9 +295,7 @@ def _other_rolling(X, Y, c, hr, k, roll, dt):
     R* = R_i R_j / (R_i + R_j), levers a = R - d/2, reduced inertia I_i I_j / (I_i + I_j) and
     rolling inertia 1.4 (m_i R_i^2)(m_j R_j^2) / (m_i R_i^2 + m_j R_j^2). ``hr[k]`` is the
     pair's epsd spring torque, ``roll`` = (model code, mu_r, eta_r)."""
-    dx = X[_col(c, PI_DX)]
-    dy = X[_col(c, PI_DY)]
-    dz = X[_col(c, PI_DZ)]
+    dx, dy, dz = _get3(X, c, PI_DX)
     ri = X[_col(c, PI_RI)]
     rj = X[_col(c, PI_RJ)]
     dist = math.sqrt(dx * dx + dy * dy + dz * dz)
@@ -338,8 +310,7 @@ def _other_rolling(X, Y, c, hr, k, roll, dt):
     ii = mei * ri * ri
     jj = mej * rj * rj
     return rolling_torque(
-        roll, (nx, ny, nz), (X[_col(c, PI_WIX)], X[_col(c, PI_WIY)], X[_col(c, PI_WIZ)]),
-        (X[_col(c, PI_WJX)], X[_col(c, PI_WJY)], X[_col(c, PI_WJZ)]),
+        roll, (nx, ny, nz), _get3(X, c, PI_WIX), _get3(X, c, PI_WJX),
         (ri - 0.5 * overlap, rj - 0.5 * overlap),
         (iei, iej, iei * iej, iei + iej, ROLLING_INERTIA_FACTOR * ii * jj / (ii + jj)), ri * rj / (ri + rj),
         Y[_col(c, PO_FN)], Y[_col(c, PO_FE)], Y[_col(c, PO_KN)], hr, k, dt,
@@ -381,21 +352,12 @@ def pair_forces(sph, nl, dom, tab, fac, dt, work, T, scr):
             _contact_block(X, Y, nct, dt)
             for c0 in range(nct):
                 c = np.uint64(c0)
-                ii = I[_col(c, IX_I)]
-                j = I[_col(c, IX_J)]
-                kk = I[_col(c, IX_SLOT)]
-                fx = Y[_col(c, PO_FX)]
-                fy = Y[_col(c, PO_FY)]
-                fz = Y[_col(c, PO_FZ)]
-                tix = Y[_col(c, PO_TIX)]
-                tiy = Y[_col(c, PO_TIY)]
-                tiz = Y[_col(c, PO_TIZ)]
-                tjx = Y[_col(c, PO_TJX)]
-                tjy = Y[_col(c, PO_TJY)]
-                tjz = Y[_col(c, PO_TJZ)]
-                ht[kk, 0] = Y[_col(c, PO_HX)]
-                ht[kk, 1] = Y[_col(c, PO_HY)]
-                ht[kk, 2] = Y[_col(c, PO_HZ)]
+                ii, j, kk = _get3(I, c, IX_I)
+                fx, fy, fz = _get3(Y, c, PO_FX)
+                tix, tiy, tiz = _get3(Y, c, PO_TIX)
+                tjx, tjy, tjz = _get3(Y, c, PO_TJX)
+                hx, hy, hz = _get3(Y, c, PO_HX)
+                set_row3(ht, kk, hx, hy, hz)
                 if any_other:
                     mi = mat[ii]
                     mj = mat[j]
@@ -411,18 +373,10 @@ def pair_forces(sph, nl, dom, tab, fac, dt, work, T, scr):
                         tjz += rjz
                 lo = min(lo, ii, j)
                 hi = max(hi, ii, j)
-                fb[ii, 0] += fx
-                fb[ii, 1] += fy
-                fb[ii, 2] += fz
-                fb[j, 0] -= fx
-                fb[j, 1] -= fy
-                fb[j, 2] -= fz
-                tb[ii, 0] += tix
-                tb[ii, 1] += tiy
-                tb[ii, 2] += tiz
-                tb[j, 0] += tjx
-                tb[j, 1] += tjy
-                tb[j, 2] += tjz
+                add_row3(fb, ii, fx, fy, fz)
+                add_row3(fb, j, -fx, -fy, -fz)
+                add_row3(tb, ii, tix, tiy, tiz)
+                add_row3(tb, j, tjx, tjy, tjz)
         touched[t, 0] = np.int64(lo)
         touched[t, 1] = np.int64(hi)
 
@@ -438,14 +392,10 @@ def _plane_block(X, Y, nw, dt):
     """
     for c0 in range(nw):
         c = np.uint64(c0)
-        nx = X[_col(c, WI_NX)]
-        ny = X[_col(c, WI_NY)]
-        nz = X[_col(c, WI_NZ)]
+        nx, ny, nz = _get3(X, c, WI_NX)
         overlap = X[_col(c, WI_OVERLAP)]
         ri = X[_col(c, WI_RI)]
-        oix = X[_col(c, WI_WX)]
-        oiy = X[_col(c, WI_WY)]
-        oiz = X[_col(c, WI_WZ)]
+        oix, oiy, oiz = _get3(X, c, WI_WX)
         a = ri - 0.5 * overlap
         wx = a * oix
         wy = a * oiy
@@ -464,18 +414,10 @@ def _plane_block(X, Y, nw, dt):
         rx, ry, rz = rolling_torque_cdt(
             oix, oiy, oiz, nx, ny, nz, X[_col(c, WI_MU_CDT)] * fe * ri, X[_col(c, WI_I)], 1.0, dt
         )
-        Y[_col(c, WO_FX)] = fx
-        Y[_col(c, WO_FY)] = fy
-        Y[_col(c, WO_FZ)] = fz
-        Y[_col(c, WO_TX)] = rx - a * cx
-        Y[_col(c, WO_TY)] = ry - a * cy
-        Y[_col(c, WO_TZ)] = rz - a * cz
-        Y[_col(c, WO_HX)] = hx
-        Y[_col(c, WO_HY)] = hy
-        Y[_col(c, WO_HZ)] = hz
-        Y[_col(c, WO_FN)] = fn
-        Y[_col(c, WO_FE)] = fe
-        Y[_col(c, WO_KN)] = kn
+        _put3(Y, c, WO_FX, fx, fy, fz)
+        _put3(Y, c, WO_TX, rx - a * cx, ry - a * cy, rz - a * cz)
+        _put3(Y, c, WO_HX, hx, hy, hz)
+        _put3(Y, c, WO_FN, fn, fe, kn)
 
 
 @njit(parallel=True, cache=True)
@@ -502,9 +444,8 @@ def finish_forces(sph, work, planes, p_near, use_p_hr, tab, fac, dt, wall_part, 
     s_force, s_torque, invm, invI = sph.force, sph.torque, sph.invm, sph.invI
     fbuf, tbuf = work.fbuf, work.tbuf
     p_point, p_normal, p_mat, p_ref, p_ht, p_hr, p_flag = planes
-    t_estar, t_gstar, t_mus = tab.e_star, tab.g_star, tab.mu_s
     t_mur, t_etar, t_model = tab.mu_r, tab.eta_r, tab.model
-    t_cn, t_gt, t_mucdt, t_other, any_other = fac
+    t_other, any_other = fac.other, fac.any_other
     xs, ys, idx, touched = scr
     half_dt = 0.5 * dt
     n = pos.shape[0]
@@ -547,12 +488,8 @@ def finish_forces(sph, work, planes, p_near, use_p_hr, tab, fac, dt, wall_part, 
                     tbuf[u, i, 0] = 0.0
                     tbuf[u, i, 1] = 0.0
                     tbuf[u, i, 2] = 0.0
-                s_force[i, 0] = fx
-                s_force[i, 1] = fy
-                s_force[i, 2] = fz
-                s_torque[i, 0] = tx
-                s_torque[i, 1] = ty
-                s_torque[i, 2] = tz
+                set_row3(s_force, i, fx, fy, fz)
+                set_row3(s_torque, i, tx, ty, tz)
                 bits = p_flag[i]
                 near = p_near[i] | bits
                 for p in range(P if near != 0 else 0):
@@ -581,31 +518,16 @@ def finish_forces(sph, work, planes, p_near, use_p_hr, tab, fac, dt, wall_part, 
                             bits &= ~bit
                         continue
                     bits |= bit
-                    mi = mat[i]
-                    mw = p_mat[p]
                     c = np.uint64(nw)
-                    X[_col(c, WI_NX)] = nx
-                    X[_col(c, WI_NY)] = ny
-                    X[_col(c, WI_NZ)] = nz
+                    _put3(X, c, WI_NX, nx, ny, nz)
                     X[_col(c, WI_OVERLAP)] = overlap
                     X[_col(c, WI_RI)] = rad[i]
-                    X[_col(c, WI_VX)] = vel[i, 0]
-                    X[_col(c, WI_VY)] = vel[i, 1]
-                    X[_col(c, WI_VZ)] = vel[i, 2]
-                    X[_col(c, WI_WX)] = omg[i, 0]
-                    X[_col(c, WI_WY)] = omg[i, 1]
-                    X[_col(c, WI_WZ)] = omg[i, 2]
+                    _put3(X, c, WI_VX, vel[i, 0], vel[i, 1], vel[i, 2])
+                    _put3(X, c, WI_WX, omg[i, 0], omg[i, 1], omg[i, 2])
                     X[_col(c, WI_M)] = meff[i]
                     X[_col(c, WI_I)] = ieff[i]
-                    X[_col(c, WI_HX)] = p_ht[p, i, 0]
-                    X[_col(c, WI_HY)] = p_ht[p, i, 1]
-                    X[_col(c, WI_HZ)] = p_ht[p, i, 2]
-                    X[_col(c, WI_ESTAR)] = t_estar[mi, mw]
-                    X[_col(c, WI_GSTAR)] = t_gstar[mi, mw]
-                    X[_col(c, WI_MUS)] = t_mus[mi, mw]
-                    X[_col(c, WI_CN)] = t_cn[mi, mw]
-                    X[_col(c, WI_RATIO_T)] = t_gt[mi, mw]
-                    X[_col(c, WI_MU_CDT)] = t_mucdt[mi, mw]
+                    _put3(X, c, WI_HX, p_ht[p, i, 0], p_ht[p, i, 1], p_ht[p, i, 2])
+                    _put_factors(X, c, WI_ESTAR, tab, fac, mat[i], p_mat[p])
                     I[_col(c, IX_I)] = i
                     I[_col(c, IX_PLANE)] = p
                     nw += 1
@@ -616,18 +538,10 @@ def finish_forces(sph, work, planes, p_near, use_p_hr, tab, fac, dt, wall_part, 
                 c = np.uint64(c0)
                 i = I[_col(c, IX_I)]
                 p = np.int64(I[_col(c, IX_PLANE)])
-                cfx = Y[_col(c, WO_FX)]
-                cfy = Y[_col(c, WO_FY)]
-                cfz = Y[_col(c, WO_FZ)]
-                ctx = Y[_col(c, WO_TX)]
-                cty = Y[_col(c, WO_TY)]
-                ctz = Y[_col(c, WO_TZ)]
-                p_ht[p, i, 0] = Y[_col(c, WO_HX)]
-                p_ht[p, i, 1] = Y[_col(c, WO_HY)]
-                p_ht[p, i, 2] = Y[_col(c, WO_HZ)]
-                nx = X[_col(c, WI_NX)]
-                ny = X[_col(c, WI_NY)]
-                nz = X[_col(c, WI_NZ)]
+                cfx, cfy, cfz = _get3(Y, c, WO_FX)
+                ctx, cty, ctz = _get3(Y, c, WO_TX)
+                p_ht[p, i, 0], p_ht[p, i, 1], p_ht[p, i, 2] = _get3(Y, c, WO_HX)
+                nx, ny, nz = _get3(X, c, WI_NX)
                 overlap = X[_col(c, WI_OVERLAP)]
                 if any_other:
                     mi = mat[i]
@@ -643,12 +557,8 @@ def finish_forces(sph, work, planes, p_near, use_p_hr, tab, fac, dt, wall_part, 
                         ctx += rx
                         cty += ry
                         ctz += rz
-                s_force[i, 0] += cfx
-                s_force[i, 1] += cfy
-                s_force[i, 2] += cfz
-                s_torque[i, 0] += ctx
-                s_torque[i, 1] += cty
-                s_torque[i, 2] += ctz
+                add_row3(s_force, i, cfx, cfy, cfz)
+                add_row3(s_torque, i, ctx, cty, ctz)
                 # reaction on the plane at the contact point, torque about its reference point
                 h = rad[i] - overlap
                 qx = pos[i, 0] - h * nx - p_ref[p, 0]

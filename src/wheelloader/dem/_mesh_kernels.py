@@ -13,6 +13,7 @@ from __future__ import annotations
 from numba import njit, prange
 
 from ._contact_kernels import quat_to_matrix, wall_contact
+from ._row_kernels import add_row3
 from .mesh import match_history_slots, sphere_mesh_contacts
 
 
@@ -141,12 +142,8 @@ def mesh_forces(sph, meshes, step, cand_off, cand_tri, slots, tab, fac, dt, wall
                     (t_model[mi, mw], t_mur[mi, mw], t_etar[mi, mw]),
                     dt,
                 )
-                s_force[i, 0] += fx
-                s_force[i, 1] += fy
-                s_force[i, 2] += fz
-                s_torque[i, 0] += tx
-                s_torque[i, 1] += ty
-                s_torque[i, 2] += tz
+                add_row3(s_force, i, fx, fy, fz)
+                add_row3(s_torque, i, tx, ty, tz)
                 ax = qx - mesh_ref[w, 0]
                 ay = qy - mesh_ref[w, 1]
                 az = qz - mesh_ref[w, 2]

@@ -17,7 +17,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .state import NeighbourList
+from ._row_kernels import set_row3
+from .state import Domain, NeighbourList
 
 # extra weight of a pair in contact over a listed pair out of contact when the pair loop's
 # rows are split between threads. Timed alone a contact costs ~7x a listed pair, but on the
@@ -32,6 +33,27 @@ def _min_image(d, per, length, inv_length):
     if per:
         d -= length * math.floor(d * inv_length + 0.5)
     return d
+
+
+@njit(cache=True)
+def _axes(dom):
+    """(periodic, length [m], 1/length [1/m]) of each axis of the Domain ``dom`` as scalars,
+    taken once before a pair loop. Not inlined, and called inside a ``prange`` body, not
+    before it: numba's parallel pass takes a tuple of scalars for an array shape."""
+    per, length, inv = dom.periodic, dom.length, dom.inv_length
+    return (per[0], length[0], inv[0]), (per[1], length[1], inv[1]), (per[2], length[2], inv[2])
+
+
+@njit(inline="always", cache=True)
+def _separation(xi, yi, zi, pos, j, axes):
+    """(x_i - x_j, y_i - y_j, z_i - z_j) [m] to sphere ``j`` of ``pos``, each component the
+    minimum image along a periodic axis (``axes`` from :func:`_axes`)."""
+    ax, ay, az = axes
+    return (
+        _min_image(xi - pos[j, 0], ax[0], ax[1], ax[2]),
+        _min_image(yi - pos[j, 1], ay[0], ay[1], ay[2]),
+        _min_image(zi - pos[j, 2], az[0], az[1], az[2]),
+    )
 
 
 @njit(inline="always", cache=True)
@@ -108,27 +130,7 @@ def _wrap_cell(c, nc):
 
 
 @njit(parallel=True, cache=True)
-def _scan_pairs(
-    once,
-    pos,
-    rad,
-    uid,
-    body,
-    cell_of,
-    cell_start,
-    cell_items,
-    nc,
-    periodic,
-    length,
-    inv_length,
-    skin,
-    counts,
-    touch,
-    off,
-    out_j,
-    used,
-    T,
-):
+def _scan_pairs(once, sph, cells, dom, skin, counts, touch, off, out_j, used, T):
     """Find the half-list partners of every sphere: row i gets ``counts[i]`` of them, sorted by uid.
 
     ``once``: a single pass; thread t writes its rows one after another into ``out_j[t]``
@@ -136,19 +138,18 @@ def _scan_pairs(
     caller runs the other mode). Otherwise ``out_j`` (1, total) is the final list, row i at
     ``off[i]`` (``counts`` from a pass ``once``). ``touch[i]``: how many of row i's partners
     overlap sphere i now (contacts cost the pair loop several times a listed pair).
+
+    ``sph``: the :class:`~wheelloader.dem.state.Spheres`; ``cells``: (cell of each sphere,
+    first item of each cell, the spheres by cell, cells per axis) of the binning; ``dom``: the
+    :class:`~wheelloader.dem.state.Domain`; ``skin`` [m].
     """
+    pos, rad, uid, body = sph.pos, sph.rad, sph.uid, sph.body
+    cell_of, cell_start, cell_items, nc = cells
+    periodic = dom.periodic
     n = pos.shape[0]
-    px = periodic[0]
-    py = periodic[1]
-    pz = periodic[2]
-    lx = length[0]
-    ly = length[1]
-    lz = length[2]
-    ilx = inv_length[0]
-    ily = inv_length[1]
-    ilz = inv_length[2]
     cap = out_j.shape[1]
     for t in prange(T):
+        axes = _axes(dom)
         w = 0
         for i in range((n * t) // T, (n * (t + 1)) // T):
             ci = cell_of[i]
@@ -204,9 +205,7 @@ def _scan_pairs(
                             # unsigned indices (no negative-index wraparound) and no branch on
                             # the pair tests, which are unpredictable
                             j = np.uint64(cell_items[np.uint64(kk)])
-                            ddx = _min_image(xi - pos[j, 0], px, lx, ilx)
-                            ddy = _min_image(yi - pos[j, 1], py, ly, ily)
-                            ddz = _min_image(zi - pos[j, 2], pz, lz, ilz)
+                            ddx, ddy, ddz = _separation(xi, yi, zi, pos, j, axes)
                             rj = rad[j]
                             cut = ri + rj
                             dd = ddx * ddx + ddy * ddy + ddz * ddz
@@ -272,21 +271,13 @@ def _merge_history(uid, off, nb_uid, ht, hr, row_of_uid, old_off, old_uid, old_h
                 while p < pe and old_uid[p] < u:
                     p += 1
                 if p < pe and old_uid[p] == u:
-                    ht[k, 0] = old_ht[p, 0]
-                    ht[k, 1] = old_ht[p, 1]
-                    ht[k, 2] = old_ht[p, 2]
+                    set_row3(ht, k, old_ht[p, 0], old_ht[p, 1], old_ht[p, 2])
                     if use_hr:
-                        hr[k, 0] = old_hr[p, 0]
-                        hr[k, 1] = old_hr[p, 1]
-                        hr[k, 2] = old_hr[p, 2]
+                        set_row3(hr, k, old_hr[p, 0], old_hr[p, 1], old_hr[p, 2])
                 else:
-                    ht[k, 0] = 0.0
-                    ht[k, 1] = 0.0
-                    ht[k, 2] = 0.0
+                    set_row3(ht, k, 0.0, 0.0, 0.0)
                     if use_hr:
-                        hr[k, 0] = 0.0
-                        hr[k, 1] = 0.0
-                        hr[k, 2] = 0.0
+                        set_row3(hr, k, 0.0, 0.0, 0.0)
 
 
 @njit(cache=True)
@@ -300,7 +291,7 @@ def build_neighbour_list(sph, ctl, new, old, work):
     :class:`~wheelloader.dem.state.NeighbourList` (possibly reallocated arrays).
     ``work.bounds`` (T+1,) receives row chunk limits with balanced pair counts.
     """
-    pos, rad, uid, body = sph.pos, sph.rad, sph.uid, sph.body
+    pos, rad, uid = sph.pos, sph.rad, sph.uid
     lo, hi, periodic, skin, T, use_hr = ctl.lo, ctl.hi, ctl.periodic, ctl.skin, ctl.threads, ctl.use_hr
     off, nb_j, nb_uid, nb_ht, nb_hr, row_uid = new
     old_off, old_j, old_uid, old_ht, old_hr, old_row_uid = old
@@ -334,27 +325,9 @@ def build_neighbour_list(sph, ctl, new, old, work):
     # (the first build, or a sudden compaction) a second pass fills the list at known offsets
     cap = (3 * old_off[old_off.shape[0] - 1]) // (2 * T) + 1024 if old_off.shape[0] > 0 else 1024
     tmp_j = np.empty((T, cap), dtype=np.int32)
-    _scan_pairs(
-        True,
-        pos,
-        rad,
-        uid,
-        body,
-        cell_of,
-        cell_start,
-        cell_items,
-        nc,
-        periodic,
-        length,
-        inv_length,
-        skin,
-        counts,
-        touch,
-        off,
-        tmp_j,
-        used,
-        T,
-    )
+    cells = (cell_of, cell_start, cell_items, nc)
+    dom = Domain(lo, hi, periodic, length, inv_length)
+    _scan_pairs(True, sph, cells, dom, skin, counts, touch, off, tmp_j, used, T)
     if off.shape[0] != n + 1:
         off = np.empty(n + 1, dtype=np.int64)
         row_uid = np.empty(n, dtype=np.int64)
@@ -374,27 +347,8 @@ def build_neighbour_list(sph, ctl, new, old, work):
         if used[t] > cap:
             overflow = True
     if overflow:
-        _scan_pairs(
-            False,
-            pos,
-            rad,
-            uid,
-            body,
-            cell_of,
-            cell_start,
-            cell_items,
-            nc,
-            periodic,
-            length,
-            inv_length,
-            skin,
-            counts,
-            touch,
-            off,
-            nb_j.reshape((1, nb_j.shape[0])),
-            used,
-            T,
-        )
+        whole = nb_j.reshape((1, nb_j.shape[0]))
+        _scan_pairs(False, sph, cells, dom, skin, counts, touch, off, whole, used, T)
         _list_uids(nb_j, nb_uid, uid, total, T)
     else:
         _copy_rows(tmp_j, used, off, nb_j, nb_uid, uid, n, T)

@@ -53,6 +53,7 @@ from typing import Any
 import numpy as np
 from numba import njit, prange
 
+from wheelloader.dem._row_kernels import set_row3
 from wheelloader.dem.motion import quaternion_to_matrix
 from wheelloader.errors import InputError
 
@@ -542,12 +543,8 @@ def sphere_mesh_contacts(
             nx /= nn
             ny /= nn
             nz /= nn
-        out_point[slot, 0] = qx
-        out_point[slot, 1] = qy
-        out_point[slot, 2] = qz
-        out_normal[slot, 0] = nx
-        out_normal[slot, 1] = ny
-        out_normal[slot, 2] = nz
+        set_row3(out_point, slot, qx, qy, qz)
+        set_row3(out_normal, slot, nx, ny, nz)
         out_overlap[slot] = overlap
         out_mesh[slot] = tri_mesh[c]
         out_tri[slot] = c
