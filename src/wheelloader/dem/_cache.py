@@ -35,6 +35,8 @@ _CACHED_MODULES = (
     "_neighbour_kernels.",
     "_integrate_kernels.",
     "_row_kernels.",
+    # insertion compiles in mesh._cell_of
+    "insertion.",
 )
 
 

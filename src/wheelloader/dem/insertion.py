@@ -33,6 +33,7 @@ from wheelloader.errors import InputError
 
 from ._inputs import points as _points
 from ._inputs import vec3 as _vec3
+from .mesh import _cell_of
 
 __all__ = [
     "Region",
@@ -331,16 +332,6 @@ def _trial_point(kind, params, r):
         return False, 0.0, 0.0, 0.0
     ux, uy, uz = np.random.random(), np.random.random(), np.random.random()  # noqa: NPY002
     return True, params[0] + r + wx * ux, params[1] + r + wy * uy, params[2] + r + wz * uz
-
-
-@njit(cache=True)
-def _cell_of(x, lo, cell, n):
-    c = int(math.floor((x - lo) / cell))
-    if c < 0:
-        return 0
-    if c >= n:
-        return n - 1
-    return c
 
 
 @njit(cache=True)

@@ -98,6 +98,13 @@ _MAX_GRID_CELLS = 1 << 20
 
 
 # ============================================================================ kernels
+@njit(inline="always", cache=True)
+def _edge_dots(wx, wy, wz, abx, aby, abz, acx, acy, acz):
+    """(ab . w, ac . w) of the offset w = p - v [m] of p from a triangle vertex v, with the
+    edges ab and ac: Ericson's d1, d2 (v = a), d3, d4 (v = b) and d5, d6 (v = c) [m^2]."""
+    return abx * wx + aby * wy + abz * wz, acx * wx + acy * wy + acz * wz
+
+
 @njit(cache=True)
 def _closest_point(px, py, pz, ax, ay, az, bx, by, bz, cx, cy, cz):
     """Closest point of triangle abc to p and its feature, scalars only (no allocation).
@@ -111,29 +118,17 @@ def _closest_point(px, py, pz, ax, ay, az, bx, by, bz, cx, cy, cz):
     acx = cx - ax
     acy = cy - ay
     acz = cz - az
-    apx = px - ax
-    apy = py - ay
-    apz = pz - az
-    d1 = abx * apx + aby * apy + abz * apz
-    d2 = acx * apx + acy * apy + acz * apz
+    d1, d2 = _edge_dots(px - ax, py - ay, pz - az, abx, aby, abz, acx, acy, acz)
     if d1 <= 0.0 and d2 <= 0.0:
         return ax, ay, az, 4
-    bpx = px - bx
-    bpy = py - by
-    bpz = pz - bz
-    d3 = abx * bpx + aby * bpy + abz * bpz
-    d4 = acx * bpx + acy * bpy + acz * bpz
+    d3, d4 = _edge_dots(px - bx, py - by, pz - bz, abx, aby, abz, acx, acy, acz)
     if d3 >= 0.0 and d4 <= d3:
         return bx, by, bz, 5
     vc = d1 * d4 - d3 * d2
     if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
         v = d1 / (d1 - d3)
         return ax + v * abx, ay + v * aby, az + v * abz, 1
-    cpx = px - cx
-    cpy = py - cy
-    cpz = pz - cz
-    d5 = abx * cpx + aby * cpy + abz * cpz
-    d6 = acx * cpx + acy * cpy + acz * cpz
+    d5, d6 = _edge_dots(px - cx, py - cy, pz - cz, abx, aby, abz, acx, acy, acz)
     if d6 >= 0.0 and d5 <= d6:
         return cx, cy, cz, 6
     vb = d5 * d2 - d1 * d6
@@ -223,12 +218,35 @@ def _grid_setup(tris, h0):
 
 @njit(cache=True)
 def _cell_of(x, lo, h, n):
+    """Cell of coordinate ``x`` [m] on an axis of ``n`` cells of size ``h`` [m] from ``lo`` [m],
+    clamped to 0 .. n - 1 (the mesh grid; insertion's grid too)."""
     c = int(math.floor((x - lo) / h))
     if c < 0:
         return 0
     if c >= n:
         return n - 1
     return c
+
+
+@njit(cache=True)
+def _touched_cells(tris, k, box, lo, h, half_diag, nc, out, first):
+    """How many cells of the cell range ``box`` (lowest x, y, z cell, highest x, y, z cell)
+    triangle k touches: its closest point to the cell centre lies within ``half_diag`` [m].
+    Unless ``out`` is empty the cell ids go to ``out[first:]``, in x, y, z loop order."""
+    c = first
+    for ix in range(box[0], box[3] + 1):
+        x = lo[0] + (ix + 0.5) * h
+        for iy in range(box[1], box[4] + 1):
+            y = lo[1] + (iy + 0.5) * h
+            for iz in range(box[2], box[5] + 1):
+                z = lo[2] + (iz + 0.5) * h
+                qx, qy, qz, _f = _closest_point_tri(x, y, z, tris, k)
+                dd = (qx - x) ** 2 + (qy - y) ** 2 + (qz - z) ** 2
+                if dd <= half_diag * half_diag:
+                    if out.shape[0] > 0:
+                        out[c] = (ix * nc[1] + iy) * nc[2] + iz
+                    c += 1
+    return c - first
 
 
 @njit(cache=True, parallel=True)
@@ -240,6 +258,7 @@ def _bin_triangles(tris, lo, nc, h):
     half_diag = 0.5 * math.sqrt(3.0) * h * (1.0 + 1e-9) + 1e-300
     rng = np.empty((m, 6), np.int64)
     count = np.zeros(m, np.int64)
+    none = np.empty(0, np.int64)
     for k in prange(m):
         for d in range(3):
             mn = min(tris[k, 0, d], tris[k, 1, d], tris[k, 2, d])
@@ -247,35 +266,13 @@ def _bin_triangles(tris, lo, nc, h):
             n = nc[d]
             rng[k, d] = _cell_of(mn, lo[d], h, n)
             rng[k, 3 + d] = _cell_of(mx, lo[d], h, n)
-        c = 0
-        for ix in range(rng[k, 0], rng[k, 3] + 1):
-            x = lo[0] + (ix + 0.5) * h
-            for iy in range(rng[k, 1], rng[k, 4] + 1):
-                y = lo[1] + (iy + 0.5) * h
-                for iz in range(rng[k, 2], rng[k, 5] + 1):
-                    z = lo[2] + (iz + 0.5) * h
-                    qx, qy, qz, _f = _closest_point_tri(x, y, z, tris, k)
-                    dd = (qx - x) ** 2 + (qy - y) ** 2 + (qz - z) ** 2
-                    if dd <= half_diag * half_diag:
-                        c += 1
-        count[k] = c
+        count[k] = _touched_cells(tris, k, rng[k], lo, h, half_diag, nc, none, 0)
     start = np.zeros(m + 1, np.int64)
     for k in range(m):
         start[k + 1] = start[k] + count[k]
     pair_cell = np.empty(start[m], np.int64)
     for k in prange(m):
-        c = start[k]
-        for ix in range(rng[k, 0], rng[k, 3] + 1):
-            x = lo[0] + (ix + 0.5) * h
-            for iy in range(rng[k, 1], rng[k, 4] + 1):
-                y = lo[1] + (iy + 0.5) * h
-                for iz in range(rng[k, 2], rng[k, 5] + 1):
-                    z = lo[2] + (iz + 0.5) * h
-                    qx, qy, qz, _f = _closest_point_tri(x, y, z, tris, k)
-                    dd = (qx - x) ** 2 + (qy - y) ** 2 + (qz - z) ** 2
-                    if dd <= half_diag * half_diag:
-                        pair_cell[c] = (ix * ny + iy) * nz + iz
-                        c += 1
+        _touched_cells(tris, k, rng[k], lo, h, half_diag, nc, pair_cell, start[k])
     # counting sort by cell; triangles stay in ascending order inside a cell
     ncell = nx * ny * nz
     cell_start = np.zeros(ncell + 1, np.int64)
