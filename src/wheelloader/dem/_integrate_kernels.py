@@ -309,8 +309,13 @@ def check_sphere_moves(s_vel, s_rad, dt, err, T):
 
 
 @njit(cache=True)
-def _first_error(err, T):
+def _report_first_error(err, T, err_out, step):
+    """Whether a chunk flagged a sphere in ``err`` (T, 2); if so ``err_out`` receives the step,
+    sphere index and kind of the first flagged one (chunks in order)."""
     for t in range(T):
         if err[t, 0] >= 0:
-            return err[t, 0], err[t, 1]
-    return -1, 0
+            err_out[0] = step
+            err_out[1] = err[t, 0]
+            err_out[2] = err[t, 1]
+            return True
+    return False

@@ -19,7 +19,7 @@ from numba import njit
 
 from ._integrate_kernels import (
     ERR_NONFINITE,
-    _first_error,
+    _report_first_error,
     check_sphere_moves,
     count_outside,
     kick_drift_bodies,
@@ -117,11 +117,7 @@ def run_chunk(ctl, sph, bod, tab, planes, cur, spare, work, sensors, meshes, slo
                 s_pos, s_vel, s_omg, s_rad, s_invm, s_invI, s_force, s_torque, gravity, dt, err, s_ref,
                 md_scratch, T,
             )
-        i_bad, kind = _first_error(err, T)
-        if i_bad >= 0:
-            err_out[0] = step0 + s
-            err_out[1] = i_bad
-            err_out[2] = kind
+        if _report_first_error(err, T, err_out, step0 + s):
             return ChunkResult(
                 STATUS_ERROR, s, ns, NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row),
                 NeighbourList(b_off, b_j, b_uid, b_ht, b_hr, b_row), cand_off, cand_tri,
@@ -224,11 +220,7 @@ def run_chunk(ctl, sph, bod, tab, planes, cur, spare, work, sensors, meshes, slo
             for t in range(T):
                 err[t, 0] = -1
             kick_spheres(s_vel, s_omg, s_invm, s_invI, s_force, s_torque, gravity, dt, err, T)
-        i_bad, kind = _first_error(err, T)
-        if i_bad >= 0:
-            err_out[0] = step0 + s
-            err_out[1] = i_bad
-            err_out[2] = kind
+        if _report_first_error(err, T, err_out, step0 + s):
             return ChunkResult(
                 STATUS_ERROR, s + 1, ns, NeighbourList(a_off, a_j, a_uid, a_ht, a_hr, a_row),
                 NeighbourList(b_off, b_j, b_uid, b_ht, b_hr, b_row), cand_off, cand_tri,
