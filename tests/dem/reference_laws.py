@@ -101,8 +101,8 @@ def hertz_mindlin(hist, nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_st
     """
     c_n, ratio_t = damping_prefactors(beta, e_star, g_star)
     fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz = hertz_mindlin_law(
-        nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_star, m_star, c_n, ratio_t, mu_s,
-        hist[0], hist[1], hist[2], dt,
+        (nx, ny, nz), (vrx, vry, vrz), overlap, (e_star, g_star, c_n, ratio_t, mu_s), r_star, m_star,
+        (hist[0], hist[1], hist[2]), dt,
     )
     hist[0] = hx
     hist[1] = hy

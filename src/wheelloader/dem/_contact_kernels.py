@@ -66,7 +66,6 @@ def wall_contact(hist, slot, n, overlap, sphere, wall, coef, roll, dt):
     nx, ny, nz = n
     ri, vix, viy, viz, wix, wiy, wiz, m_i, i_i = sphere
     wvx, wvy, wvz, wwx, wwy, wwz = wall
-    e_star, g_star, c_n, ratio_t, mu_s = coef
     a = ri - 0.5 * overlap
     wx = a * wix
     wy = a * wiy
@@ -75,8 +74,7 @@ def wall_contact(hist, slot, n, overlap, sphere, wall, coef, roll, dt):
     vry = viy - wvy - (wz * nx - wx * nz)
     vrz = viz - wvz - (wx * ny - wy * nx)
     fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz = hertz_mindlin_law(
-        nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, ri, m_i, c_n, ratio_t, mu_s,
-        ht3[ha, hb, 0], ht3[ha, hb, 1], ht3[ha, hb, 2], dt,
+        n, (vrx, vry, vrz), overlap, coef, ri, m_i, (ht3[ha, hb, 0], ht3[ha, hb, 1], ht3[ha, hb, 2]), dt
     )
     ht3[ha, hb, 0] = hx
     ht3[ha, hb, 1] = hy

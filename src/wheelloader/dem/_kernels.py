@@ -145,6 +145,13 @@ def _put_factors(X, c, f, tab, fac, m1, m2):
     X[_col(c, f + 5)] = fac.mu_cdt[m1, m2]
 
 
+@njit(inline="always", cache=True)
+def _get_coef(X, c, f):
+    """The ``coef`` (E* [Pa], G* [Pa], c_n, ratio_t, mu_s) of :func:`~.contact.hertz_mindlin_law`
+    from entry c of the columns that :func:`_put_factors` wrote from f."""
+    return X[_col(c, f)], X[_col(c, f + 1)], X[_col(c, f + 3)], X[_col(c, f + 4)], X[_col(c, f + 2)]
+
+
 @njit(cache=True)
 def pair_scratch(T):
     """Per-thread scratch of :func:`pair_forces`: gathered inputs, results, (i, j, slot) of the
@@ -207,10 +214,8 @@ def _contact_block(X, Y, nct, dt):
         vry = X[_col(c, PI_VY)] - (wz * nx - wx * nz)
         vrz = X[_col(c, PI_VZ)] - (wx * ny - wy * nx)
         fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz = hertz_mindlin_law(
-            nx, ny, nz, vrx, vry, vrz, overlap,
-            X[_col(c, PI_ESTAR)], X[_col(c, PI_GSTAR)], r_star, mei * mej / (mei + mej),
-            X[_col(c, PI_CN)], X[_col(c, PI_RATIO_T)], X[_col(c, PI_MUS)],
-            X[_col(c, PI_HX)], X[_col(c, PI_HY)], X[_col(c, PI_HZ)], dt,
+            (nx, ny, nz), (vrx, vry, vrz), overlap, _get_coef(X, c, PI_ESTAR), r_star,
+            mei * mej / (mei + mej), _get3(X, c, PI_HX), dt,
         )
         # torque of the tangential force: (-a n) x F_t on i, (-a_j n) x F_t on j
         cx = ny * ftz - nz * fty
@@ -404,9 +409,8 @@ def _plane_block(X, Y, nw, dt):
         vry = X[_col(c, WI_VY)] - (wz * nx - wx * nz)
         vrz = X[_col(c, WI_VZ)] - (wx * ny - wy * nx)
         fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz = hertz_mindlin_law(
-            nx, ny, nz, vrx, vry, vrz, overlap, X[_col(c, WI_ESTAR)], X[_col(c, WI_GSTAR)], ri,
-            X[_col(c, WI_M)], X[_col(c, WI_CN)], X[_col(c, WI_RATIO_T)], X[_col(c, WI_MUS)],
-            X[_col(c, WI_HX)], X[_col(c, WI_HY)], X[_col(c, WI_HZ)], dt,
+            (nx, ny, nz), (vrx, vry, vrz), overlap, _get_coef(X, c, WI_ESTAR), ri, X[_col(c, WI_M)],
+            _get3(X, c, WI_HX), dt,
         )
         cx = ny * ftz - nz * fty
         cy = nz * ftx - nx * ftz

@@ -598,19 +598,23 @@ def normal_hertz(nx, ny, nz, vrx, vry, vrz, overlap, e_star, r_star, m_star, c_n
 
 
 @njit(inline="always", cache=True)
-def tangential_mindlin(
-    nx, ny, nz, vrx, vry, vrz, vn, root, gamma_n, fn, g_star, ratio_t, mu_s, hx, hy, hz, dt
-):
+def tangential_mindlin(n, vr, vn, root, gamma_n, fn, coef, h, dt):
     """Tangential sub-model: Mindlin (no slip) spring on the stored displacement with a Coulomb
     cap, LIGGGHTS 3.8 ``tangential history`` exactly, branch-free.
 
-    The stored tangential displacement ``h`` [m] is incremented by v_t dt and projected onto
-    the tangent plane; S_t = 8 G* sqrt(R* d) (``root`` = sqrt(R* d) and ``gamma_n`` from
-    :func:`normal_hertz`, damping gamma_n ``ratio_t``). When |F_t| exceeds mu_s |F_n| the
-    spring force is scaled back to the Coulomb limit (no damping) and ``h`` with it.
+    The stored tangential displacement ``h`` = (h_x, h_y, h_z) [m] is incremented by v_t dt and
+    projected onto the tangent plane; S_t = 8 G* sqrt(R* d) (``root`` = sqrt(R* d) [m],
+    ``gamma_n`` [kg/s], ``vn`` [m/s] and ``fn`` [N] from :func:`normal_hertz`, damping
+    gamma_n ratio_t). ``n`` is the unit normal, ``vr`` the contact-point relative velocity
+    [m/s], ``coef`` = (G* [Pa], ratio_t, mu_s). When |F_t| exceeds mu_s |F_n| the spring
+    force is scaled back to the Coulomb limit (no damping) and ``h`` with it.
     Returns ``(ftx, fty, ftz, hx, hy, hz)``: the tangential force on i [N] and the new
     displacement [m].
     """
+    nx, ny, nz = n
+    vrx, vry, vrz = vr
+    g_star, ratio_t, mu_s = coef
+    hx, hy, hz = h
     vtx = vrx - vn * nx
     vty = vry - vn * ny
     vtz = vrz - vn * nz
@@ -641,24 +645,27 @@ def tangential_mindlin(
 
 
 @njit(inline="always", cache=True)
-def hertz_mindlin_law(
-    nx, ny, nz, vrx, vry, vrz, overlap, e_star, g_star, r_star, m_star, c_n, ratio_t, mu_s, hx, hy, hz, dt
-):
+def hertz_mindlin_law(n, vr, overlap, coef, r_star, m_star, h, dt):
     """Normal plus tangential Hertz-Mindlin force on i, without branches (the kernels' form).
 
     The composition of :func:`normal_hertz` and :func:`tangential_mindlin`: one root
     sqrt(R* d) gives S_n = 2 E* sqrt(R* d) and S_t = 8 G* sqrt(R* d), one more the damping
     (``c_n``, ``ratio_t`` from :func:`damping_prefactors`). Branch-free, so a loop over
-    contacts vectorises. ``vr`` is the contact-point relative velocity (i minus j) [m/s],
-    ``n`` the unit normal from j to i, ``overlap`` d [m], ``h`` the stored tangential
-    displacement [m]. Returns ``(fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz)``: total
-    force on i and its tangential part [N], the normal force (unclipped, as LIGGGHTS 3.8),
-    the elastic normal force k_n d [N], k_n = S_n 2/3 [N/m], the new tangential displacement [m].
+    contacts vectorises. ``n`` = (n_x, n_y, n_z) is the unit normal from j to i, ``vr`` the
+    contact-point relative velocity (i minus j) [m/s], ``overlap`` d [m], ``coef`` =
+    (E* [Pa], G* [Pa], c_n, ratio_t, mu_s) of the material pair, ``r_star`` R* [m],
+    ``m_star`` m* [kg], ``h`` the stored tangential displacement [m], ``dt`` [s].
+    Returns ``(fx, fy, fz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz)``: total force on i and its
+    tangential part [N], the normal force (unclipped, as LIGGGHTS 3.8), the elastic normal
+    force k_n d [N], k_n = S_n 2/3 [N/m], the new tangential displacement [m].
     """
+    nx, ny, nz = n
+    vrx, vry, vrz = vr
+    e_star, g_star, c_n, ratio_t, mu_s = coef
     fn, fe, kn, vn, root, gamma_n = normal_hertz(
         nx, ny, nz, vrx, vry, vrz, overlap, e_star, r_star, m_star, c_n
     )
     ftx, fty, ftz, hx, hy, hz = tangential_mindlin(
-        nx, ny, nz, vrx, vry, vrz, vn, root, gamma_n, fn, g_star, ratio_t, mu_s, hx, hy, hz, dt
+        n, vr, vn, root, gamma_n, fn, (g_star, ratio_t, mu_s), h, dt
     )
     return fn * nx + ftx, fn * ny + fty, fn * nz + ftz, ftx, fty, ftz, fn, fe, kn, hx, hy, hz
