@@ -3,7 +3,11 @@
 Truth: the engine's own output before a structural change (a conservation law of a kind:
 restructuring code must not change a single floating-point operation). The hashes below
 were recorded on commit f38df9a (numba 0.6x, numpy 2.x, x86_64) before the State / walls /
-estimator restructuring; run ``python tests/test_bit_identity.py`` to print the current ones.
+estimator restructuring, and held through it; the wall torque histories changed once since,
+on purpose (the walls now also take the rolling-resistance couple of each contact, which
+conserves angular momentum): ``EXPECTED`` is re-recorded after that fix and
+``EXPECTED_NO_TORQUE`` proves the rest unchanged. Run ``python tests/test_bit_identity.py``
+to print the current hashes.
 
 * ``settle``: 2,400 soft spheres falling onto a floor plane between side planes, EDEM
   rolling model, 5,000 steps, on 1 and 2 work chunks (threads);
@@ -16,6 +20,7 @@ estimator restructuring; run ``python tests/test_bit_identity.py`` to print the 
 from __future__ import annotations
 
 import hashlib
+import os
 import sys
 from pathlib import Path
 
@@ -29,11 +34,24 @@ ROOT = Path(__file__).resolve().parents[1]
 # recorded on f38df9a (before the restructuring); each value hashes positions, velocities,
 # forces and the wall sensor histories of the case
 EXPECTED = {
-    "settle-1": "fe3a4ee938be33c2ef610f1f",
-    "settle-2": "c285897199c4856d62e9bd41",
-    "clumps-1": "1d9583d92a3527ad14bcf4a1",
-    "mesh-1": "e81c16ba3dfc39e1864d6a82",
-    "mesh-2": "52bac051bde5d43933ac96f6",
+    "settle-1": "8071a0de970196e96f84b7ad",
+    "settle-2": "1ff581922d9b12ce1b74c7b2",
+    "clumps-1": "9d0c1596770569cf58f1bccb",
+    "mesh-1": "fe712444e2483dc5e683d48d",
+    "mesh-2": "bebae5757ba6484f8e2283ca",
+    "calibration": "1dd541f8e713bc5e6261fabb",
+}
+
+# the same cases without the wall torque histories, recorded on ebbcb17, the engine before the
+# wall-torque fix (the walls now take the rolling-resistance couple as well): with
+# WL_BIT_IDENTITY_NO_TORQUE=1 the current engine must still give these, which shows that the
+# fix changed the torque sensors and nothing else
+EXPECTED_NO_TORQUE = {
+    "settle-1": "30fcd5ffef1c88a8982bbdbc",
+    "settle-2": "dcd66ebf7da5b462cbb19000",
+    "clumps-1": "6ff34c1d9803c40f7eb7d4a8",
+    "mesh-1": "5f6569812881d8dbdb00e376",
+    "mesh-2": "ff6d2ceadfb873b4861f2d56",
     "calibration": "1dd541f8e713bc5e6261fabb",
 }
 
@@ -80,11 +98,16 @@ def _walls(sim: dem.Simulation, steel: dem.Material, width: float) -> list:
     ]
 
 
+#: WL_BIT_IDENTITY_NO_TORQUE=1 leaves the wall torque histories out of the hashes (to show that
+#: a change of the torque sensor alone left everything else bit-identical)
+_WITH_TORQUE = os.environ.get("WL_BIT_IDENTITY_NO_TORQUE", "") == ""
+
+
 def _state_digest(sim: dem.Simulation, walls: list) -> str:
     p = sim.particles
     parts = [p.positions, p.velocities, p.angular_velocities, sim.spheres.forces]
     for w in walls:
-        parts += [w.history.time, w.history.force, w.history.torque]
+        parts += [w.history.time, w.history.force] + ([w.history.torque] if _WITH_TORQUE else [])
     return _digest(*parts)
 
 
@@ -186,7 +209,7 @@ CASES = {
 
 @pytest.mark.parametrize("name", list(CASES))
 def test_bit_identical_to_the_recorded_engine(name: str) -> None:
-    assert CASES[name]() == EXPECTED[name]
+    assert CASES[name]() == (EXPECTED if _WITH_TORQUE else EXPECTED_NO_TORQUE)[name]
 
 
 if __name__ == "__main__":

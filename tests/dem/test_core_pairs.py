@@ -286,9 +286,10 @@ def _plane_reference(pos, vel, omg, rad, mat, meff, ieff, planes, p_ht, p_hr, p_
                 p_hr[p, i] = hr
             force[i] += f
             torque[i] += t
-            q = pos[i] - h * nrm - ref
+            # the plane takes minus the sphere's force and minus its moment about the reference
+            # point, (c - ref) x f + t: the rolling couple included (angular momentum balance)
             wall[p, :3] -= f
-            wall[p, 3:] -= np.cross(q, f)
+            wall[p, 3:] -= np.cross(pos[i] - ref, f) + t
     return force, torque, wall, p_ht, p_hr, models
 
 

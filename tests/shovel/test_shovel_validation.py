@@ -5,9 +5,9 @@
   must lie in the range of the earthmoving laws (between the 1 of a frictional surcharge-free
   cut that grows with the depth only and the 2 of the fundamental earthmoving equation's
   self-weight term: Reece 1964).
-* Coarse graining: the peak force of the same pass at three particle scales s; the default
-  scale's peak within 5 % of the next finer one's (+ the pass-to-pass scatter measured on two
-  packings at the default scale).
+* Coarse graining: the peak force of the same pass at three particle scales s = 6, 5, 4; the
+  default scale (s = 5) is the one whose next finer size (s = 4) changes the peak by less
+  than 5 %.
 * Slice vs full width on the 3 t bucket: the full-width pass against the periodic slice
   scaled by B / w plus the side plates' share; the difference is recorded.
 
@@ -48,7 +48,7 @@ def ore():
 
 def test_peak_force_follows_a_power_law_of_insertion_depth(ore):
     machine = load_class("5t")
-    pile = build_pile(default_pile_spec(machine, ore), ore, cache_dir=CACHE)
+    pile = build_pile(default_pile_spec(machine, ore, scale=4.0), ore, cache_dir=CACHE)
     depths = np.array([0.5, 0.8, 1.1]) * machine.bucket_depth
     peaks = []
     for d in depths:
@@ -67,6 +67,9 @@ def test_peak_force_follows_a_power_law_of_insertion_depth(ore):
 
 
 def test_coarse_graining_default_scale_within_5_percent_of_the_next_finer(ore):
+    from wheelloader.shovel import PileSpec
+
+    assert PileSpec.model_fields["scale"].default == 5.0  # the default this study chose
     machine = load_class("5t")
     scales = (6.0, 5.0, 4.0)
     peaks = {}

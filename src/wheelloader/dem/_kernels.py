@@ -563,17 +563,18 @@ def finish_forces(sph, work, planes, p_near, use_p_hr, tab, fac, dt, wall_part, 
                         ctz += rz
                 add_row3(s_force, i, cfx, cfy, cfz)
                 add_row3(s_torque, i, ctx, cty, ctz)
-                # reaction on the plane at the contact point, torque about its reference point
-                h = rad[i] - overlap
-                qx = pos[i, 0] - h * nx - p_ref[p, 0]
-                qy = pos[i, 1] - h * ny - p_ref[p, 1]
-                qz = pos[i, 2] - h * nz - p_ref[p, 2]
+                # reaction on the plane: minus the sphere's force and its moment about the
+                # plane's reference point, (c - ref) x F + torque about its centre (the
+                # rolling-resistance couple included: angular momentum is conserved pairwise)
+                qx = pos[i, 0] - p_ref[p, 0]
+                qy = pos[i, 1] - p_ref[p, 1]
+                qz = pos[i, 2] - p_ref[p, 2]
                 wall_part[t, p, 0] -= cfx
                 wall_part[t, p, 1] -= cfy
                 wall_part[t, p, 2] -= cfz
-                wall_part[t, p, 3] -= qy * cfz - qz * cfy
-                wall_part[t, p, 4] -= qz * cfx - qx * cfz
-                wall_part[t, p, 5] -= qx * cfy - qy * cfx
+                wall_part[t, p, 3] -= qy * cfz - qz * cfy + ctx
+                wall_part[t, p, 4] -= qz * cfx - qx * cfz + cty
+                wall_part[t, p, 5] -= qx * cfy - qy * cfx + ctz
             if kick:
                 _half_kick(b0, b1, vel, omg, invm, invI, s_force, s_torque, gravity, half_dt, err, t)
             b0 = b1

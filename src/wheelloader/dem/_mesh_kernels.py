@@ -144,15 +144,18 @@ def mesh_forces(sph, meshes, step, cand_off, cand_tri, slots, tab, fac, dt, wall
                 )
                 add_row3(s_force, i, fx, fy, fz)
                 add_row3(s_torque, i, tx, ty, tz)
-                ax = qx - mesh_ref[w, 0]
-                ay = qy - mesh_ref[w, 1]
-                az = qz - mesh_ref[w, 2]
+                # reaction: minus the sphere's force and its moment about the reference point,
+                # (c - ref) x F + torque about its centre, so a rolling-resistance couple reaches
+                # the wall too (angular momentum is conserved pairwise)
+                ax = pos[i, 0] - mesh_ref[w, 0]
+                ay = pos[i, 1] - mesh_ref[w, 1]
+                az = pos[i, 2] - mesh_ref[w, 2]
                 wall_part[t, P + w, 0] -= fx
                 wall_part[t, P + w, 1] -= fy
                 wall_part[t, P + w, 2] -= fz
-                wall_part[t, P + w, 3] -= ay * fz - az * fy
-                wall_part[t, P + w, 4] -= az * fx - ax * fz
-                wall_part[t, P + w, 5] -= ax * fy - ay * fx
+                wall_part[t, P + w, 3] -= ay * fz - az * fy + tx
+                wall_part[t, P + w, 4] -= az * fx - ax * fz + ty
+                wall_part[t, P + w, 5] -= ax * fy - ay * fx + tz
                 cnt += 1
             for j in range(K):
                 if j < nnew:

@@ -36,7 +36,7 @@ class ShovelDemoResult(Result):
 def demo_stage(
     out_dir: Path, quick: bool = False, material_file: str | Path | None = None, threads: int | None = None
 ) -> ShovelDemoResult:
-    """Run the 5 t standard pass (``quick``: coarser particles, s = 6) and write its files."""
+    """Run the 5 t standard pass (default scale s = 5; ``quick``: s = 6) and write its files."""
     import importlib.resources
 
     from ..bucket import load_class
@@ -49,7 +49,7 @@ def demo_stage(
         material_file = importlib.resources.files("wheelloader") / "data" / "materials" / "ore.yaml"
     material = load_bulk_material(material_file)
     machine = load_class("5t")
-    spec = default_pile_spec(machine, material, scale=6.0 if quick else 4.0)
+    spec = default_pile_spec(machine, material, scale=6.0 if quick else 5.0)
     pile = build_pile(spec, material, cache_dir=Path(out_dir) / "pile-cache", threads=threads, progress=False)
     result = simulate(machine, pile, threads=threads, progress=False)
     files = write_outputs(result, out)

@@ -86,7 +86,7 @@ class PileSpec(ConfigModel):
     full_width: float | None = quantity(
         None, unit="m", gt=0.0, le=20.0, description="pile width between side walls (full-width mode)"
     )
-    scale: float = quantity(4.0, unit="1", ge=1.0, le=20.0, description="coarse-graining factor s")
+    scale: float = quantity(5.0, unit="1", ge=1.0, le=20.0, description="coarse-graining factor s")
     ground: Literal["steel", "material"] = Field(
         "material",
         description="ground contact law: the material's wall (steel) coefficients, or "
@@ -597,7 +597,7 @@ def place_pile(sim: Any, pile: Pile) -> None:
         )
 
 
-def default_pile_spec(machine: Any, material: Any, *, full: bool = False, scale: float = 4.0) -> PileSpec:
+def default_pile_spec(machine: Any, material: Any, *, full: bool = False, scale: float = 5.0) -> PileSpec:
     """The pile a class's standard pass runs in (SI units): a heap high enough to bury the
     bucket at the insertion depth L = k L1 (height 1.15 L tan(face), at most 3 m), long
     enough behind the crest for the bucket (0.8 m beyond L: the crowd swings the cutting edge

@@ -9,9 +9,9 @@ Definitions (the averaging is needed because mesh forces are sums of particle im
 
 * shovel force F_s(t) = -F_x, the component of the material's force on the bucket that
   opposes travel, for the full bucket width; smoothed by a centred moving average over
-  ``window`` seconds (default 0.1 s: a particle length at the insertion speed, ~0.12 m at
-  0.6 m/s for s = 4 ore, which removes single-impact spikes; the force rises over ~2 s, so
-  the window shifts the peak by under 3 %);
+  ``window`` seconds (default 0.1 s: the bucket travels 0.06 m at 0.6 m/s, about one coarse
+  particle length (0.075-0.094 m at s = 4-5), which averages out single-particle impacts;
+  the force rises over ~2 s, so the window lowers a peak by a few per cent at most);
 * vertical force F_v(t) = F_z (positive up), torque about the hinge pin M(t) (world axes);
 * insertion depth: travel of the cutting edge beyond the pile's toe;
 * payload: mass whose centre lies in the bucket's heaped region; fill factor = payload /
