@@ -50,6 +50,7 @@ from .pile import Pile, add_pile_walls, place_pile
 
 __all__ = [
     "start_clearance",
+    "steps_per_wall_impact",
     "ShovelResult",
     "ShovelSummary",
     "ShovelCase",
@@ -86,6 +87,9 @@ SERIES_COLUMNS = (
 )
 """Columns of the time-series table ``timeseries.csv`` / ``.parquet`` (SI units, as named)."""
 
+#: What slice mode is known to miss (docs/validation-shovel.md, "Slice against full width").
+SLICE_NOTE = ("slice mode: forces are the slice's times B / w plus the side plates' earth-pressure share; "
+              "on the 3 t bucket at s = 6 this read 22 % below the full-width pass (payload 5 % above)")
 #: Smallest plate thickness over the smallest sphere radius: a sphere whose overlap with one
 #: plate surface reached the thickness would meet the other surface (tunnelling).
 MIN_PLATE_TO_RADIUS = 0.25
@@ -95,8 +99,24 @@ MIN_PLATE_TO_RADIUS = 0.25
 #: trapped between bucket and ground" failure). The plate below the edge then lies under the
 #: ground plane, which particles cannot enter, as the ground's own material would be.
 EDGE_HEIGHT_TO_RADIUS = 0.3
-#: Largest bucket displacement per step over the smallest sphere radius (fast-wall guard).
-MAX_WALL_STEP_TO_RADIUS = 0.02
+#: Fewest time steps a Hertz impact of the smallest sphere on the moving bucket may last (the
+#: EDEM guidance: at least 6, better 10 steps per contact; Altair EDEM help, "Selecting a time
+#: step"): the fast-wall guard.
+MIN_STEPS_PER_IMPACT = 6
+
+
+def steps_per_wall_impact(pile: Pile, speed: float, dt: float) -> float:
+    """Steps of a Hertz impact T_H (:func:`wheelloader.dem.contact.hertz_contact_time`) of the
+    pile's smallest sphere on the steel bucket at ``speed`` [m/s], with step ``dt`` [s]."""
+    from ..dem.contact import hertz_contact_time
+
+    m = pile.material_for_run()
+    r = pile.sphere_radius_min
+    e_p = 2.0 * m.material.shear_modulus_pa * (1.0 + m.material.poisson_ratio)
+    e_w = 2.0 * m.wall.shear_modulus_pa * (1.0 + m.wall.poisson_ratio)
+    e_star = 1.0 / ((1.0 - m.material.poisson_ratio**2) / e_p + (1.0 - m.wall.poisson_ratio**2) / e_w)
+    mass = m.material.density_kg_m3 * 4.0 / 3.0 * math.pi * r**3
+    return hertz_contact_time(mass, r, e_star, max(speed, 1e-6)) / dt
 
 
 @dataclass(frozen=True)
@@ -273,16 +293,18 @@ def check_case(machine: Any, pile: Pile, path: BucketPath, dt: float, slice_mode
                 value=pile.spec.full_width,
                 allowed=f">= bucket width + plates + 4 particle lengths = {need:.4g} m",
             )
-    step = np.max(np.linalg.norm(np.diff(path.position, axis=0), axis=1) / np.diff(path.time)) * dt
+    # the fastest bucket point: the hinge's speed plus the turn rate times the cutting edge's reach
+    speed = float(np.max(np.linalg.norm(np.diff(path.position, axis=0), axis=1) / np.diff(path.time)))
     reach = float(np.linalg.norm(machine.bucket.cutting_edge))
-    step += float(np.max(np.abs(np.diff(path.bucket_angle)) / np.diff(path.time))) * dt * reach
-    if step > MAX_WALL_STEP_TO_RADIUS * pile.sphere_radius_min:
+    speed += float(np.max(np.abs(np.diff(path.bucket_angle)) / np.diff(path.time))) * reach
+    steps = steps_per_wall_impact(pile, speed, dt)
+    if steps < MIN_STEPS_PER_IMPACT:
         raise InputError(
             field="trajectory",
-            value=f"{step:.3g} m per step",
-            allowed=f"the bucket may move at most {MAX_WALL_STEP_TO_RADIUS:g} x the smallest "
-            f"sphere radius per step ({MAX_WALL_STEP_TO_RADIUS * pile.sphere_radius_min:.3g} m):"
-            " slow the pass or coarsen the particles",
+            value=f"bucket speed {speed:.3g} m/s",
+            allowed=f"a Hertz impact of the smallest sphere on the bucket at that speed lasts {steps:.3g} "
+            f"steps; at least {MIN_STEPS_PER_IMPACT} are needed (EDEM time-step guidance): slow the pass or "
+            "coarsen the particles",
         )
 
 
@@ -560,6 +582,7 @@ def assemble(
     side = np.zeros(len(t))
     notes = list(pile.notes)
     if slice_mode:
+        notes.append(SLICE_NOTE)
         sf, sm = _side_plates(machine, pile, path, t)
         F_full[:, 0] += sf[:, 0]
         F_full[:, 2] += sf[:, 1]
