@@ -5,12 +5,14 @@ clumps, so the case uses spheres of the ore clump's volume (``benchmarks/shovel.
 ``sphere_material``), a steel ground, the default 5 t pile at scale 4 and the standard S1
 pass. LIGGGHTS' result was recorded by
 
-    python benchmarks/shovel.py --liggghts --skip-standard --threads 2 \\
-        --write-reference tests/data/liggghts/shovel_5t_spheres.json
+    python benchmarks/shovel.py --liggghts --skip-standard --scale 4 --threads 2 --repeats 2
 
-(LIGGGHTS-PUBLIC 3.8.0, 2 MPI ranks); this test reruns our engine on the same pile and pass
-and compares: peak shovel force within 10 %, payload within 5 %, force-time curves
-correlated (Pearson coefficient reported and required above 0.8).
+(LIGGGHTS-PUBLIC 3.8.0, 2 MPI ranks; the pile built with 2 threads, as here, so it is the same
+packing bit for bit); this test reruns our engine on the same pile and pass and compares:
+peak shovel force within 10 %, payload within 5 %, force-time curves correlated (Pearson
+coefficient reported and required above 0.8). The scatter of one pass's peak is itself of
+that order: the same case on another packing (pile built with 1 thread) gave LIGGGHTS 50.0
+kN against this recording's 42.5 kN, and our engine 45.8 against 45.1 kN.
 """
 
 from __future__ import annotations
