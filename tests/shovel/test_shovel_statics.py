@@ -129,8 +129,8 @@ def test_vertical_force_is_the_payload_weight(lifted):
 
 
 def test_hinge_torque_is_weight_times_centre_of_mass_arm(lifted):
-    print("statics: payload", lifted["mass"], "kg, x_G", lifted["x_g"], "m, M_y", lifted["torque"][1], "N m, F_z",
-          lifted["force"][2], "N")
+    print("statics: payload", lifted["mass"], "kg, x_G", lifted["x_g"], "m, M_y", lifted["torque"][1],
+          "N m, F_z", lifted["force"][2], "N")
     expected = lifted["mass"] * GRAVITY * (lifted["x_g"] - lifted["x_pin"])
     assert lifted["torque"][1] == pytest.approx(expected, rel=0.02)
 
