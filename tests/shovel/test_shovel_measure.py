@@ -103,22 +103,15 @@ def test_pile_spec_needs_one_width():
         PileSpec(slice_width=None, full_width=None)
 
 
+def _simulate(tmp_path, *options: str, out: str | None = None):
+    """``wheelloader shovel simulate`` on the example ore with ``options``; returns the result."""
+    args = ["shovel", "simulate", "--material", "examples/materials/ore.yaml", "--out",
+            out or str(tmp_path / "o"), "--cache", str(tmp_path / "c"), *options]
+    return CliRunner().invoke(app, args)
+
+
 def test_cli_bad_slice_width_exits_2_without_traceback(tmp_path):
-    res = CliRunner().invoke(
-        app,
-        [
-            "shovel",
-            "simulate",
-            "--material",
-            "examples/materials/ore.yaml",
-            "--slice-width",
-            "0.05",
-            "--out",
-            str(tmp_path / "o"),
-            "--cache",
-            str(tmp_path / "c"),
-        ],
-    )
+    res = _simulate(tmp_path, "--slice-width", "0.05")
     assert res.exit_code == 2
     assert "slice_width" in res.output and "Traceback" not in res.output
     assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())
@@ -127,38 +120,12 @@ def test_cli_bad_slice_width_exits_2_without_traceback(tmp_path):
 def test_cli_out_pointing_at_a_file_exits_2(tmp_path):
     f = tmp_path / "file"
     f.write_text("x")
-    res = CliRunner().invoke(
-        app,
-        [
-            "shovel",
-            "simulate",
-            "--material",
-            "examples/materials/ore.yaml",
-            "--out",
-            str(f),
-            "--cache",
-            str(tmp_path / "c"),
-        ],
-    )
+    res = _simulate(tmp_path, out=str(f))
     assert res.exit_code == 2 and "--out" in res.output
 
 
 def test_cli_trajectory_stroke_out_of_range_exits_2(tmp_path):
     p = tmp_path / "t.csv"
     p.write_text("time_s,travel_m,lift_stroke_m,tilt_stroke_m\n0,0,0,0.2\n1,0.5,0,9.0\n")
-    res = CliRunner().invoke(
-        app,
-        [
-            "shovel",
-            "simulate",
-            "--material",
-            "examples/materials/ore.yaml",
-            "--trajectory",
-            str(p),
-            "--out",
-            str(tmp_path / "o"),
-            "--cache",
-            str(tmp_path / "c"),
-        ],
-    )
+    res = _simulate(tmp_path, "--trajectory", str(p))
     assert res.exit_code == 2 and "row 2" in res.output
