@@ -21,7 +21,8 @@ test: $(STAMP)
 	$(VENV)/bin/ruff check .
 	$(PY) -m pytest -m "not validation"
 
-# the long validation runs of the shoveling simulation (blade draft, statics, LIGGGHTS, scale studies)
+# the long validation runs: the shoveling simulation (blade draft, statics, LIGGGHTS, scale
+# studies) and the calibration's twin experiment on the DEM
 validate: $(STAMP)
 	$(PY) -m pytest -m validation
 

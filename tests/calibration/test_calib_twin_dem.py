@@ -54,6 +54,7 @@ def slice_material():
 
 
 @pytest.mark.slow
+@pytest.mark.validation  # about 10 minutes on 2 cores: in `make validate`, which CI runs after `make test`
 def test_twin_experiment_on_the_dem(tmp_path: Path) -> None:
     cfg = slice_material()
     fixed = {"material": cfg.model_dump(mode="json", exclude={"calibrated"}), "threads": 1}
