@@ -89,7 +89,7 @@ SERIES_COLUMNS = (
 
 #: What slice mode is known to miss (docs/validation-shovel.md, "Slice against full width").
 SLICE_NOTE = ("slice mode: forces are the slice's times B / w plus the side plates' earth-pressure share; "
-              "on the 3 t bucket at s = 6 this read 22 % below the full-width pass (payload 5 % above)")
+              "on the 3 t bucket at s = 6 this read 22-23 % below the full-width pass (payload 5-6 % above)")
 #: Smallest plate thickness over the smallest sphere radius: a sphere whose overlap with one
 #: plate surface reached the thickness would meet the other surface (tunnelling).
 MIN_PLATE_TO_RADIUS = 0.25
