@@ -40,16 +40,21 @@ _CACHED_MODULES = (
 )
 
 
+def kernel_digest() -> str:
+    """SHA-256 (hex) of the compiled kernels' sources: the version of the engine's arithmetic."""
+    digest = hashlib.sha256()
+    for name in _SOURCES:
+        path = _HERE / name
+        if path.exists():
+            digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
 def invalidate_stale_kernel_cache() -> bool:
     """Remove stale cached kernels; returns True if something was removed. Never raises."""
     try:
-        digest = hashlib.sha256()
-        for name in _SOURCES:
-            path = _HERE / name
-            if path.exists():
-                digest.update(path.read_bytes())
         stamp = _HERE / "__pycache__" / "dem_kernels.stamp"
-        value = digest.hexdigest()
+        value = kernel_digest()
         if stamp.exists() and stamp.read_text() == value:
             return False
         removed = False

@@ -26,7 +26,16 @@ import numpy as np
 
 from ..constants import GRAVITY
 
-__all__ = ["smooth", "payload_mass", "side_plate_load", "plate_points", "peak", "spheres_in_plate"]
+__all__ = [
+    "smooth",
+    "payload_mass",
+    "side_plate_load",
+    "plate_points",
+    "peak",
+    "spheres_in_plate",
+    "to_body_xz",
+    "to_world_xz",
+]
 
 
 def smooth(values: np.ndarray, window_samples: int) -> np.ndarray:
@@ -47,6 +56,23 @@ def peak(values: np.ndarray) -> tuple[float, int]:
     return float(values[i]), i
 
 
+def to_body_xz(points: np.ndarray, hinge: np.ndarray, bucket_angle: float) -> np.ndarray:
+    """Body-frame x-z [m] (k,2) of world points (k,3) [m] at the bucket pose: hinge pin
+    ``hinge`` (3,) [m], bucket angle [rad] (counter-clockwise in the x-z view)."""
+    d = points - hinge[None, :]
+    c, s = math.cos(bucket_angle), math.sin(bucket_angle)
+    # world -> body: inverse of the rotation by the bucket angle in the x-z plane
+    return np.column_stack([c * d[:, 0] + s * d[:, 2], -s * d[:, 0] + c * d[:, 2]])
+
+
+def to_world_xz(points: np.ndarray, hinge_x: float, hinge_z: float, bucket_angle: float) -> np.ndarray:
+    """World x-z [m] (k,2) of body-frame x-z points (k,2) [m] at the bucket pose."""
+    c, s = math.cos(bucket_angle), math.sin(bucket_angle)
+    return np.column_stack(
+        [hinge_x + c * points[:, 0] - s * points[:, 1], hinge_z + s * points[:, 0] + c * points[:, 1]]
+    )
+
+
 def payload_mass(
     positions: np.ndarray,
     masses: np.ndarray,
@@ -58,14 +84,9 @@ def payload_mass(
     """Mass [kg] of the particles whose centre lies inside the bucket's x-z ``polygon``
     (a matplotlib Path in the body frame) at the bucket pose (``hinge`` (3,) [m], angle [rad]);
     ``half_width`` [m] limits |y| for a full-width bucket (None: a periodic slice)."""
-    d = positions - hinge[None, :]
-    c, s = math.cos(bucket_angle), math.sin(bucket_angle)
-    # world -> body: inverse of the rotation by the bucket angle in the x-z plane
-    xb = c * d[:, 0] + s * d[:, 2]
-    zb = -s * d[:, 0] + c * d[:, 2]
-    inside = polygon.contains_points(np.column_stack([xb, zb]))
+    inside = polygon.contains_points(to_body_xz(positions, hinge, bucket_angle))
     if half_width is not None:
-        inside &= np.abs(d[:, 1]) < half_width
+        inside &= np.abs(positions[:, 1] - hinge[1]) < half_width
     return float(masses[inside].sum())
 
 
@@ -114,10 +135,7 @@ def side_plate_load(
     moment = np.zeros(T)
 
     def world(pts: np.ndarray, i: int) -> np.ndarray:
-        c, s = math.cos(angle[i]), math.sin(angle[i])
-        return np.column_stack(
-            [hinge_x[i] + c * pts[:, 0] - s * pts[:, 1], hinge_z[i] + s * pts[:, 0] + c * pts[:, 1]]
-        )
+        return to_world_xz(pts, hinge_x[i], hinge_z[i], angle[i])
 
     for i in range(T):
         j0, j1 = max(i - 1, 0), min(i + 1, T - 1)
@@ -148,10 +166,7 @@ def spheres_in_plate(positions: np.ndarray, bucket: Any, hinge: np.ndarray, buck
     plate, where both surfaces squeeze them with forces far above the bulk's."""
     from matplotlib.path import Path as MplPath
 
-    sec = bucket._section
-    plate = MplPath(np.vstack([sec["inner"], sec["outer"][::-1]]))
-    d = positions - hinge[None, :]
-    c, s = math.cos(bucket_angle), math.sin(bucket_angle)
-    xb = c * d[:, 0] + s * d[:, 2]
-    zb = -s * d[:, 0] + c * d[:, 2]
-    return int(np.count_nonzero(plate.contains_points(np.column_stack([xb, zb]))))
+    from .path import plate_section
+
+    plate = MplPath(plate_section(bucket))
+    return int(np.count_nonzero(plate.contains_points(to_body_xz(positions, hinge, bucket_angle))))

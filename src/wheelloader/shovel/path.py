@@ -40,6 +40,7 @@ __all__ = [
     "slice_mesh",
     "full_mesh",
     "payload_polygon",
+    "plate_section",
 ]
 
 
@@ -238,6 +239,13 @@ def full_mesh(bucket: Any) -> tuple[np.ndarray, np.ndarray]:
     body frame (:meth:`wheelloader.bucket.Bucket.mesh`, fine resolution)."""
     mesh = bucket.mesh("fine")
     return np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int64)
+
+
+def plate_section(bucket: Any) -> np.ndarray:
+    """Body-frame x-z outline [m] of the bucket's plate section: the inner profile from the
+    cutting edge to the top of the back, then the outer profile back to the edge."""
+    sec = bucket._section
+    return np.vstack([sec["inner"], sec["outer"][::-1]])
 
 
 def payload_polygon(bucket: Any) -> np.ndarray:

@@ -153,10 +153,7 @@ def _engine_version() -> str:
 
     h = hashlib.sha256(str(getattr(wheelloader, "__version__", "0")).encode())
     h.update(Path(__file__).read_bytes())  # the pile-building code itself
-    for src in sorted(_cache._SOURCES):
-        p = Path(_cache.__file__).with_name(src) if not Path(src).is_absolute() else Path(src)
-        if p.exists():
-            h.update(p.read_bytes())
+    h.update(_cache.kernel_digest().encode())
     return h.hexdigest()[:16]
 
 
@@ -447,7 +444,7 @@ def build_pile(
     sim.add_plane((toe_x, 0.0, 0.0), (1.0, 0.0, 0.0), objs["wall_material"], name="front_wall")
     # fill in rounds: a random loose packing holds ~20 % solid, so the container is filled,
     # settled briefly and topped up until the count is in
-    m_mean = float(material_for_scale(material, spec.scale).material.density_kg_m3) * mean_vol
+    m_mean = float(coarse.material.density_kg_m3) * mean_vol
     placed = 0
     for _round in range(6):
         placed += _fill_round(

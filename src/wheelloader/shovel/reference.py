@@ -28,10 +28,6 @@ from .simulate import ShovelResult, assemble, prepare_case, start_clearance
 __all__ = ["simulate_liggghts", "liggghts_case"]
 
 
-def _youngs(shear_modulus: float, poisson_ratio: float) -> float:
-    return 2.0 * shear_modulus * (1.0 + poisson_ratio)
-
-
 def liggghts_case(pile: Any, case: Any, *, sensor_every: int = 10) -> Any:
     """The :class:`~wheelloader.shovel.liggghts.LiggghtsCase` of a prepared pass (spheres only)."""
     from .liggghts import LiggghtsCase, cdt_from_edem_standard
@@ -62,13 +58,15 @@ def liggghts_case(pile: Any, case: Any, *, sensor_every: int = 10) -> Any:
             allowed="edem_standard or cdt for --engine liggghts (LIGGGHTS' cdt model)",
         )
     p = case.shifted_path()
+    objs = m.dem_objects()
+    ore, steel = objs["material"], objs["wall_material"]
     return LiggghtsCase(
         positions=pile.positions,
         radii=pile.scales,
         density=m.material.density_kg_m3,
-        particle_youngs_modulus=_youngs(m.material.shear_modulus_pa, m.material.poisson_ratio),
+        particle_youngs_modulus=ore.youngs_modulus,
         particle_poisson_ratio=m.material.poisson_ratio,
-        wall_youngs_modulus=_youngs(m.wall.shear_modulus_pa, m.wall.poisson_ratio),
+        wall_youngs_modulus=steel.youngs_modulus,
         wall_poisson_ratio=m.wall.poisson_ratio,
         restitution_pp=m.interaction.restitution,
         restitution_pw=m.wall.restitution,

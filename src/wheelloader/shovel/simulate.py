@@ -35,7 +35,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..results import Result
-from .measure import payload_mass, peak, plate_points, side_plate_load, smooth
+from .measure import payload_mass, peak, plate_points, side_plate_load, smooth, to_body_xz, to_world_xz
 from .path import (
     BucketPath,
     PassSpec,
@@ -43,6 +43,7 @@ from .path import (
     bucket_path,
     full_mesh,
     payload_polygon,
+    plate_section,
     slice_mesh,
     standard_pass,
 )
@@ -88,8 +89,10 @@ SERIES_COLUMNS = (
 """Columns of the time-series table ``timeseries.csv`` / ``.parquet`` (SI units, as named)."""
 
 #: What slice mode is known to miss (docs/validation-shovel.md, "Slice against full width").
-SLICE_NOTE = ("slice mode: forces are the slice's times B / w plus the side plates' earth-pressure share; "
-              "on the 3 t bucket at s = 6 this read 22-23 % below the full-width pass (payload 5-6 % above)")
+SLICE_NOTE = (
+    "slice mode: forces are the slice's times B / w plus the side plates' earth-pressure share; "
+    "on the 3 t bucket at s = 6 this read 22-23 % below the full-width pass (payload 5-6 % above)"
+)
 #: Smallest plate thickness over the smallest sphere radius: a sphere whose overlap with one
 #: plate surface reached the thickness would meet the other surface (tunnelling).
 MIN_PLATE_TO_RADIUS = 0.25
@@ -108,14 +111,15 @@ MIN_STEPS_PER_IMPACT = 6
 def steps_per_wall_impact(pile: Pile, speed: float, dt: float) -> float:
     """Steps of a Hertz impact T_H (:func:`wheelloader.dem.contact.hertz_contact_time`) of the
     pile's smallest sphere on the steel bucket at ``speed`` [m/s], with step ``dt`` [s]."""
-    from ..dem.contact import hertz_contact_time
+    from ..dem.contact import effective_youngs_modulus, hertz_contact_time
 
-    m = pile.material_for_run()
+    objs = pile.material_for_run().dem_objects()
+    ore, steel = objs["material"], objs["wall_material"]
     r = pile.sphere_radius_min
-    e_p = 2.0 * m.material.shear_modulus_pa * (1.0 + m.material.poisson_ratio)
-    e_w = 2.0 * m.wall.shear_modulus_pa * (1.0 + m.wall.poisson_ratio)
-    e_star = 1.0 / ((1.0 - m.material.poisson_ratio**2) / e_p + (1.0 - m.wall.poisson_ratio**2) / e_w)
-    mass = m.material.density_kg_m3 * 4.0 / 3.0 * math.pi * r**3
+    e_star = effective_youngs_modulus(
+        ore.youngs_modulus, ore.poisson_ratio, steel.youngs_modulus, steel.poisson_ratio
+    )
+    mass = ore.density * 4.0 / 3.0 * math.pi * r**3
     return hertz_contact_time(mass, r, e_star, max(speed, 1e-6)) / dt
 
 
@@ -228,12 +232,10 @@ class _Probe:
         )
         # trapped: spheres touching the outer floor from below, between heel and tip, while
         # resting on the ground (squeezed between bucket and ground)
-        c, s = math.cos(ang), math.sin(ang)
         sph = sim.spheres.positions
         rad = sim.spheres.radii
-        d = sph - np.array([hx, 0.0, hz])
-        xb = c * d[:, 0] + s * d[:, 2]
-        zb = -s * d[:, 0] + c * d[:, 2]
+        body = to_body_xz(sph, np.array([hx, 0.0, hz]), ang)
+        xb, zb = body[:, 0], body[:, 1]
         under = (
             (xb > self.heel_x)
             & (xb < self.tip_x)
@@ -242,7 +244,7 @@ class _Probe:
             & (sph[:, 2] < 1.5 * rad)
         )
         if self.half_width is not None:
-            under &= np.abs(d[:, 1]) < self.half_width
+            under &= np.abs(sph[:, 1]) < self.half_width
         self.trapped.append(int(np.count_nonzero(under)))
 
 
@@ -669,14 +671,7 @@ def assemble(
         notes=tuple(notes),
     )
     end_angle = float(path.bucket_angle[-1])
-    c, s = math.cos(end_angle), math.sin(end_angle)
-    outline = np.vstack([bucket._section["inner"], bucket._section["outer"][::-1]])
-    outline_world = np.column_stack(
-        [
-            path.position[-1, 0] + c * outline[:, 0] - s * outline[:, 1],
-            path.position[-1, 2] + s * outline[:, 0] + c * outline[:, 1],
-        ]
-    )
+    outline_world = to_world_xz(plate_section(bucket), path.position[-1, 0], path.position[-1, 2], end_angle)
     return ShovelResult(
         summary=summary,
         series=series,
