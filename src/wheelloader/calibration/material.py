@@ -11,13 +11,19 @@ everything a virtual laboratory test needs, in SI units::
                   rolling_model: edem_standard}
     wall: {density_kg_m3: 7850, poisson_ratio: 0.3, shear_modulus_pa: 7.0e10,
            restitution: 0.5, static_friction: 0.5, rolling_friction: 0.05}
+    bucket: {restitution: 0.5, static_friction: 0.6, rolling_friction: 0.05}   # optional
     repose_test: {method: lifted_cylinder, count: 600, lift_speed_m_s: 0.05}
     calibration: {bounds: {restitution: [0.2, 0.8], ...}}
 
 ``rolling_model`` names the rolling-friction convention (``edem_standard``: EDEM's
 default, each particle's own radius; ``cdt``: LIGGGHTS, effective radius R*; ``epsd``),
-so a coefficient calibrated in EDEM means the same here. A calibrated file is the same
-model with the calibrated values and a ``calibrated`` record (method, targets, runs).
+so a coefficient calibrated in EDEM means the same here. ``bucket`` (optional) holds the
+particle-bucket coefficients, the ones the mechanical calibration fits from a machine's
+cylinder curves (the bucket is steel of the ``wall`` solid properties); without it the bucket
+takes the ``wall`` coefficients. Piles do not depend on it, so one settled pile serves every
+bucket interaction. A calibrated file is the same
+model with the calibrated values and a ``calibrated`` record (method, targets, runs); the
+mechanical calibration adds the ``bucket`` section and its ``bucket_calibrated`` record.
 """
 
 from __future__ import annotations
@@ -36,6 +42,8 @@ __all__ = [
     "SolidProperties",
     "ContactCoefficients",
     "WallSpec",
+    "BucketInteraction",
+    "BUCKET_FACTORS",
     "ReposeTestSpec",
     "BulkDensityTestSpec",
     "CalibrationSpec",
@@ -106,6 +114,39 @@ class WallSpec(SolidProperties, ContactCoefficients):
     rolling_friction: float = quantity(
         0.05, unit="1", ge=0, le=1, description="particle-wall rolling friction"
     )
+
+
+class BucketInteraction(ConfigModel):
+    """Particle-bucket contact coefficients (EDEM's interaction table, particle against the
+    bucket's steel). The bucket's solid properties are the ``wall`` ones; the rolling model is
+    the particles'."""
+
+    restitution: float = quantity(0.5, unit="1", gt=0, le=1, description="particle-bucket restitution")
+    static_friction: float = quantity(
+        0.5, unit="1", ge=0, le=2, description="particle-bucket static friction coefficient"
+    )
+    rolling_friction: float = quantity(
+        0.05, unit="1", ge=0, le=1, description="particle-bucket rolling friction coefficient"
+    )
+
+    def dem_interaction(self, rolling_model: str) -> Any:
+        """These coefficients as a ``dem.Interaction`` with ``rolling_model``."""
+        from .. import dem
+
+        return dem.Interaction(
+            restitution=self.restitution,
+            static_friction=self.static_friction,
+            rolling_friction=self.rolling_friction,
+            rolling_model=rolling_model,
+        )
+
+
+#: factor name -> field of the ``bucket`` section (the mechanical calibration's factors)
+BUCKET_FACTORS: dict[str, str] = {
+    "bucket_restitution": "restitution",
+    "bucket_static_friction": "static_friction",
+    "bucket_rolling_friction": "rolling_friction",
+}
 
 
 class ReposeTestSpec(ConfigModel):
@@ -202,13 +243,20 @@ class BulkMaterial(ConfigModel):
     material: SolidProperties = Field(default_factory=SolidProperties)
     interaction: ContactCoefficients = Field(default_factory=ContactCoefficients)
     wall: WallSpec = Field(default_factory=WallSpec)
+    bucket: BucketInteraction | None = Field(
+        None, description="particle-bucket coefficients (absent: the wall's)"
+    )
     repose_test: ReposeTestSpec = Field(default_factory=ReposeTestSpec)
     bulk_density_test: BulkDensityTestSpec = Field(default_factory=BulkDensityTestSpec)
     calibration: CalibrationSpec = Field(default_factory=CalibrationSpec)
     calibrated: CalibrationRecord | None = None
+    bucket_calibrated: CalibrationRecord | None = Field(
+        None, description="how the bucket section was obtained (wheelloader calibrate mechanical)"
+    )
 
     def with_factors(self, values: dict[str, float]) -> BulkMaterial:
-        """A copy with screening/calibration factors replaced (names as in ``designs.SCREENING_FACTORS``)."""
+        """A copy with screening/calibration factors replaced (names as in
+        ``designs.SCREENING_FACTORS``, or the bucket factors of :data:`BUCKET_FACTORS`)."""
         data = self.model_dump()
         where = {
             "poisson_ratio": ("material", "poisson_ratio"),
@@ -218,9 +266,13 @@ class BulkMaterial(ConfigModel):
             "static_friction": ("interaction", "static_friction"),
             "rolling_friction": ("interaction", "rolling_friction"),
         }
+        for name, key in BUCKET_FACTORS.items():
+            where[name] = ("bucket", key)
         for name, value in values.items():
             if name not in where:
                 raise InputError(field="factor", value=name, allowed=f"one of {', '.join(where)}")
+            if where[name][0] == "bucket" and data["bucket"] is None:
+                data["bucket"] = self.bucket_interaction().model_dump()
             section, key = where[name]
             data[section][key] = float(value)
         return validate_mapping(BulkMaterial, data)
@@ -236,10 +288,25 @@ class BulkMaterial(ConfigModel):
             "rolling_friction": self.interaction.rolling_friction,
         }
 
+    def bucket_interaction(self) -> BucketInteraction:
+        """The particle-bucket coefficients: the ``bucket`` section, or the wall's without one."""
+        if self.bucket is not None:
+            return self.bucket
+        w = self.wall
+        return BucketInteraction(
+            restitution=w.restitution, static_friction=w.static_friction, rolling_friction=w.rolling_friction
+        )
+
+    def bucket_factor_values(self) -> dict[str, float]:
+        """The particle-bucket factors of :data:`BUCKET_FACTORS` (dimensionless)."""
+        b = self.bucket_interaction()
+        return {name: float(getattr(b, key)) for name, key in BUCKET_FACTORS.items()}
+
     # DEM objects ---------------------------------------------------------------
     def dem_objects(self) -> dict[str, Any]:
         """``Material``, ``Interaction`` (particle-particle), wall ``Material`` and ``Interaction``,
-        the ``ClumpTemplate`` (None for plain spheres) and the size distribution (None if fixed)."""
+        bucket ``Material`` (the wall's steel under its own name) and ``Interaction``, the
+        ``ClumpTemplate`` (None for plain spheres) and the size distribution (None if fixed)."""
         from .. import dem
 
         m = self.material
@@ -257,6 +324,10 @@ class BulkMaterial(ConfigModel):
         )
         # the walls take the particles' rolling model: one convention per material file
         pw = w.dem_interaction(i.rolling_model)
+        bucket = dem.Material(
+            "bucket", density=w.density_kg_m3, poisson_ratio=w.poisson_ratio, shear_modulus=w.shear_modulus_pa
+        )
+        pb = self.bucket_interaction().dem_interaction(i.rolling_model)
         p = self.particle
         template = (
             dem.ClumpTemplate.triple_sphere(radius=p.sphere_radius_m, spacing=p.spacing)
@@ -273,6 +344,8 @@ class BulkMaterial(ConfigModel):
             "interaction": pp,
             "wall_material": steel,
             "wall_interaction": pw,
+            "bucket_material": bucket,
+            "bucket_interaction": pb,
             "template": template,
             "size_distribution": dist,
         }

@@ -25,7 +25,13 @@ import numpy as np  # noqa: E402
 
 from .designs import ScreeningResult  # noqa: E402
 
-__all__ = ["main_effects_plot", "interaction_plot", "calibration_history_plot", "consistent_set_plot"]
+__all__ = [
+    "main_effects_plot",
+    "interaction_plot",
+    "calibration_history_plot",
+    "consistent_set_plot",
+    "curve_match_plot",
+]
 
 
 def _level_means(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -159,4 +165,42 @@ def consistent_set_plot(
         ax.set_ylabel(names[j])
     axes[0][0].legend(fontsize=7)
     fig.suptitle("Parameter sets consistent with the target(s)", fontsize=9)
+    return _save(fig, path)
+
+
+def curve_match_plot(
+    path: str | Path,
+    simulated: dict[str, np.ndarray],
+    measured: object | None = None,
+    *,
+    title: str = "",
+    shovel_force: float | None = None,
+) -> Path:
+    """The calibrated run's cylinder forces against the measured curves (PNG, forces in kN).
+
+    ``simulated`` holds ``curve_time_s`` [s] and ``curve_lift_force_N``,
+    ``curve_tilt_force_N``, ``curve_shovel_force_N`` [N]; ``measured`` a
+    :class:`~wheelloader.calibration.curves.MeasuredCurves` (mean and a band of two standard
+    deviations of the repeats), or None with ``shovel_force`` [N] the measured peak shovel force.
+    """
+    t = np.asarray(simulated["curve_time_s"])
+    panels = ("lift", "tilt", "shovel")
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.4), squeeze=False)
+    for ax, name in zip(axes[0], panels, strict=True):
+        ax.plot(t, np.asarray(simulated[f"curve_{name}_force_N"]) / 1e3, color="C0", label="DEM, calibrated")
+        if measured is not None and name != "shovel":
+            mt = np.asarray(measured.time)
+            mean = np.asarray(getattr(measured, f"{name}_force")) / 1e3
+            sd = np.asarray(getattr(measured, f"{name}_force_std")) / 1e3
+            ax.plot(mt, mean, color="k", lw=1.0, label=f"measured (mean of {measured.repeats})")
+            if np.any(sd > 0):
+                ax.fill_between(mt, mean - 2 * sd, mean + 2 * sd, color="0.7", alpha=0.5, label="+-2 sd")
+        if name == "shovel" and shovel_force is not None:
+            ax.axhline(shovel_force / 1e3, color="k", ls="--", lw=1.0, label="measured peak")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel(f"{name} {'cylinder ' if name != 'shovel' else ''}force [kN]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    if title:
+        fig.suptitle(title, fontsize=9)
     return _save(fig, path)

@@ -9,6 +9,10 @@ Commands (all take ``--json``; quantities in the output are SI except angles in 
 * ``repose MATERIAL.yaml`` - one angle-of-repose test with the file's values.
 * ``density MATERIAL.yaml`` - one bulk-density test.
 * ``screen MATERIAL.yaml`` - six-factor screening (2^(6-1) + centre points), effects, plots.
+* ``mechanical MATERIAL.yaml --class 5t (--measured CURVES.csv ... | --shovel-force-kn KN)
+  [--method factorial|bp|bayes] [--budget N] [--out DIR]`` - fit the particle-bucket
+  interaction (restitution, static and rolling friction against the bucket's steel) to a
+  machine's measured cylinder-force curves (repeats averaged) or to its peak shovel force.
 
 Sweeps run in local processes by default (``--workers``), or on Dask with
 ``--scheduler tcp://host:8786`` or ``--dask-cluster local``; finished runs are kept in
@@ -86,6 +90,70 @@ def bulk(
     }
     summary = calibrate_bulk_material(cfg, repose_angle, **options)
     _show(summary, json_out, f"calibrated {cfg.name} ({method})", [(k, summary[k]) for k in _BULK_ROWS])
+    if not json_out:
+        typer.echo(summary["note"])
+        typer.echo(f"calibrated material: {summary['files']['material']}")
+
+
+@app.command("mechanical")
+def mechanical(
+    material: Path = typer.Argument(..., help="Statically calibrated bulk-material YAML."),
+    machine_class: str = typer.Option(..., "--class", help="Loader class of the measurement, e.g. 5t."),
+    measured: list[Path] = typer.Option(
+        None, "--measured", help="Measured shoveling curves CSV (repeat the option for repeats: averaged)."
+    ),
+    shovel_force_kn: float | None = typer.Option(
+        None, "--shovel-force-kn", help="Measured peak shovel force [kN] when no curves are given."
+    ),
+    method: str = typer.Option("bayes", "--method", help="factorial | bp | bayes."),
+    budget: int | None = typer.Option(None, "--budget", help="Most DEM runs (bayes, default 12)."),
+    particle_factor: list[str] = typer.Option(
+        None, "--particle-factor", help="Also fit this particle-particle factor (repose-consistent range)."
+    ),
+    scale: float = typer.Option(5.0, "--scale", help="Coarse-graining factor of the pile's particles [1]."),
+    out: Path = typer.Option(Path("out/mechanical"), "--out", help="Output directory."),
+    pile_cache: Path | None = typer.Option(
+        None, "--pile-cache", help="Pile cache folder (default OUT/pile-cache)."
+    ),
+    seed: int = typer.Option(0, "--seed", help="Seed of the design."),
+    workers: int | None = typer.Option(1, "--workers", help="Local worker processes."),
+    threads: int | None = typer.Option(None, "--threads", help="DEM threads per run."),
+    scheduler: str | None = typer.Option(None, "--scheduler", help=_SCHED_HELP),
+    dask_cluster: str | None = typer.Option(
+        None, "--dask-cluster", help="'local': start a Dask LocalCluster."
+    ),
+    progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bars."),
+    json_out: bool = typer.Option(False, "--json", help="Print JSON."),
+) -> None:
+    """Fit the particle-bucket interaction to measured cylinder curves or a measured shovel force."""
+    from ..bucket import load_class
+    from ..calibration.curves import read_curves
+    from ..calibration.material import load_bulk_material
+    from ..calibration.mechanical import METHODS, calibrate_mechanical
+    from ..errors import InputError
+
+    if method not in METHODS:
+        raise InputError(field="--method", value=method, allowed=f"one of {', '.join(METHODS)}")
+    if not 1.0 <= scale <= 20.0:
+        raise InputError(field="--scale", value=scale, allowed="1 to 20")
+    machine = load_class(machine_class)
+    curves = read_curves(measured, machine) if measured else None
+    force = None if shovel_force_kn is None else shovel_force_kn * 1e3
+    cfg = load_bulk_material(material)
+    summary = calibrate_mechanical(
+        cfg, machine.name, curves=curves, shovel_force=force, method=method, budget=budget,
+        particle_factors=tuple(particle_factor or ()), scale=scale, out_dir=out, pile_cache=pile_cache,
+        seed=seed, workers=workers, threads=threads, scheduler=_scheduler(scheduler, dask_cluster),
+        progress=progress and not json_out,
+    )
+    rows = [(f, summary["params"][f]) for f in summary["factors"]]
+    rows += [(f"{k} (target {summary['targets'][k] / 1e3:.1f} kN)", f"{v / 1e3:.1f} kN")
+             for k, v in summary["simulated"].items() if k in summary["targets"]]
+    rows += [
+        (k, f"{v:+.1%}" if k.endswith("_error") else f"{v / 1e3:.1f} kN") for k, v in summary["match"].items()
+    ]
+    rows += [("DEM runs", summary["dem_runs"]), ("converged", summary["converged"])]
+    _show(summary, json_out, f"{cfg.name} on the {machine.name} bucket ({method})", rows)
     if not json_out:
         typer.echo(summary["note"])
         typer.echo(f"calibrated material: {summary['files']['material']}")

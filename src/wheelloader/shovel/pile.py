@@ -162,8 +162,11 @@ def pile_key(spec: PileSpec, material: Any) -> str:
     payload = {
         "format": PILE_FORMAT,
         "spec": spec.model_dump(exclude={"material"}),
-        "material": material.model_dump(exclude={"description", "calibrated"}),
+        # the bucket interaction acts only on the bucket: one pile serves every value of it
+        "material": material.model_dump(exclude={"description", "calibrated", "bucket", "bucket_calibrated"}),
         "engine": _engine_version(),
+        # a heap's face follows the calibrated repose angle, which "calibrated" records
+        "face_target_deg": _face_angle_target(spec, material)[0],
     }
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()[:20]
 

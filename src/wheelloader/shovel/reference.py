@@ -45,6 +45,14 @@ def liggghts_case(pile: Any, case: Any, *, sensor_every: int = 10) -> Any:
             value=pile.spec.ground,
             allowed="'steel' for --engine liggghts (its ground plane is a steel wall)",
         )
+    wall_values = m.model_copy(update={"bucket": None}).bucket_factor_values()
+    if m.bucket is not None and m.bucket_factor_values() != wall_values:
+        raise InputError(
+            field="bucket",
+            value=m.bucket.model_dump(),
+            allowed="the wall's coefficients for --engine liggghts (its export has one wall type for "
+            "the ground, the back wall and the bucket): drop the bucket section or set it equal",
+        )
     model = m.interaction.rolling_model
     if model == "edem_standard":
         mu_pp = cdt_from_edem_standard(m.interaction.rolling_friction)

@@ -487,16 +487,17 @@ def simulate(
         overlap_tolerance=0.25,
         sensor_every=sensor_every,
     )
-    ore, steel = objs["material"], objs["wall_material"]
+    ore, steel, bucket_steel = objs["material"], objs["wall_material"], objs["bucket_material"]
     sim.set_interaction(ore, ore, objs["interaction"])
     sim.set_interaction(ore, steel, objs["wall_interaction"])
+    sim.set_interaction(ore, bucket_steel, objs["bucket_interaction"])
     add_pile_walls(sim, pile.spec, objs, pile.back_x)
     place_pile(sim, pile)
     sim.dt = case.dt
     wall = sim.add_mesh(
         case.vertices,
         case.faces,
-        steel,
+        bucket_steel,
         name="bucket",
         motion=case.shifted_path().motion(),
         reference_point=(0, 0, 0),
@@ -697,7 +698,7 @@ def _side_plates(machine: Any, pile: Pile, path: BucketPath, t: np.ndarray):
     hx = np.interp(tt, path.time, path.position[:, 0])
     hz = np.interp(tt, path.time, path.position[:, 2])
     ang = np.interp(tt, path.time, path.bucket_angle)
-    mu_w = float(pile.material.wall.static_friction)
+    mu_w = float(pile.material.bucket_interaction().static_friction)
     f, m = side_plate_load(
         pts,
         area,
