@@ -87,7 +87,8 @@ def shovel_simulation(params: dict) -> dict:
     ``pile`` (a :class:`~wheelloader.shovel.PileSpec` as a mapping), ``pile_cache`` (folder or
     None), ``trajectory`` (``time``, ``travel``, ``lift_stroke``, ``tilt_stroke`` lists [s, m]
     or None for the standard pass), ``window`` [s] of the force average, ``threads``.
-    Returns the peak shovel force, peak lift and tilt forces [N], payload [kg], fill factor,
+    Returns the peak shovel force, peak lift and tilt forces [N], the insertion depth at the
+    peak [m], payload [kg], fill factor, the pile's bulk density [kg/m^3] and face angle [deg],
     the curve features of :func:`~wheelloader.calibration.curves.curve_features`, the run's
     wall time [s], and the force curves every :data:`CURVE_INTERVAL` s as arrays
     (``curve_time_s``, ``curve_lift_force_N``, ``curve_tilt_force_N``, ``curve_shovel_force_N``).
@@ -125,7 +126,13 @@ def shovel_simulation(params: dict) -> dict:
         FORCE_TARGET: s.peak_shovel_force_N,
         "peak_lift_force_N": s.peak_lift_force_N,
         "peak_tilt_force_N": s.peak_tilt_force_N,
+        "peak_insertion_depth_m": s.peak_insertion_depth_m,
+        "peak_vertical_force_N": s.peak_vertical_force_N,
         "payload_kg": s.payload_kg,
+        "pile_bulk_density_kg_m3": pile.bulk_density,
+        "pile_face_angle_deg": pile.face_angle_deg,
+        "pile_height_m": pile.height,
+        "pile_build_s": 0.0 if pile.from_cache else pile.wall_time,
         "fill_factor": s.fill_factor,
         "runtime_s": s.wall_time_s,
         "particles": s.particles,
@@ -269,7 +276,7 @@ def calibrate_mechanical(
     pile = None
     if not particle_factors:  # one pile for every run: build it here, not in racing workers
         pile = build_pile(spec, material, cache_dir=cache, threads=threads, progress=progress)
-    base = material.model_dump(mode="json", exclude={"calibrated", "bucket_calibrated", "description"})
+    base = material.model_dump(mode="json", exclude={"bucket_calibrated", "description"})
     fixed: dict[str, Any] = {
         "material": base,
         "machine": machine.name,

@@ -218,3 +218,78 @@ def simulate(
     for note in result.summary.notes:
         console.print(f"note: {note}")
     console.print(f"files in {out}")
+
+
+@app.command()
+def table(
+    material: Path = _MATERIAL,
+    classes: str = typer.Option(
+        "3t,5t,7t,9t,12t,15t,35t", "--classes", help="Comma-separated catalog classes."
+    ),
+    measured: Path | None = typer.Option(
+        None,
+        "--measured",
+        help="Measured forces CSV (loader, shovel_force_kN, bucket_width_m, bucket_depth_m,"
+        " optional insertion_depth_m);"
+        " default: the paper's 5 t row.",
+    ),
+    scale: float = typer.Option(5.0, "--scale", help="Coarse-graining factor s of the particle size."),
+    out: Path = typer.Option(Path("out/shovel-table"), "--out", help="Output directory."),
+    cache: Path = _CACHE,
+    workers: int = typer.Option(1, "--workers", help="Local worker processes (one class each)."),
+    scheduler: str | None = typer.Option(None, "--scheduler", help="Dask scheduler address tcp://host:port."),
+    threads: int | None = _THREADS,
+    json_out: bool = _JSON,
+) -> None:
+    """The standard pass of every class with one material: DEM, Eq. 1 (paper K, refitted), analytic model."""
+    from ..calibration.material import load_bulk_material
+    from ..empirical.io import bundled_measurements_path, read_measurements
+    from ..shovel.table import class_table, write_table
+
+    names = [c.strip() for c in classes.split(",") if c.strip()]
+    mat = load_bulk_material(material)
+    rows = read_measurements(measured if measured is not None else bundled_measurements_path())
+    if workers < 1:
+        raise InputError(field="--workers", value=workers, allowed="at least 1")
+    out = _out_dir(out)
+    result = class_table(
+        mat,
+        names,
+        measured=rows,
+        scale=scale,
+        store=out / "store",
+        pile_cache=cache,
+        workers=workers,
+        scheduler=scheduler,
+        threads=_threads(threads),
+        progress=not json_out,
+    )
+    files = write_table(result, out)
+    if json_out:
+        print_json({**result.to_dict(), "files": files})
+        return
+
+    def kn(v: float) -> str:
+        return f"{v / 1e3:.1f}" if v == v else "-"
+
+    def pct(v: float) -> str:
+        return f"{v:+.1%}" if v == v else "-"
+
+    print_table(
+        f"shovel force by class: {result.material}, s = {result.scale:g} (kN)",
+        ["class", "L [m]", "DEM", "Eq.1 paper K", "Eq.1 refit", "analytic", "measured", "DEM err",
+         "Eq.1 err", "analytic/DEM"],
+        [
+            (r.machine, f"{r.insertion_depth_m:.3f}", kn(r.dem_force_N), kn(r.empirical_paper_K_N),
+             kn(r.empirical_refit_N), kn(r.analytic_N), kn(r.measured_N), pct(r.dem_error),
+             pct(r.empirical_paper_K_error), pct(r.analytic_vs_dem))
+            for r in result.rows
+        ],
+    )
+    console.print(
+        f"refit: K = {result.refit_K:.4g}, k = {result.refit_k:.4g} ({result.refit_source}); "
+        f"{result.executed} class(es) run, {result.reused} reused, {result.wall_s:.0f} s"
+    )
+    for note in result.notes:
+        console.print(f"note: {note}")
+    console.print(f"files in {out}")
