@@ -34,6 +34,7 @@ __all__ = [
     "Factor",
     "SCREENING_FACTORS",
     "CALIBRATION_FACTORS",
+    "BUCKET_FACTORS",
     "check_factor",
     "Design",
     "screening_design",
@@ -145,17 +146,39 @@ SCREENING_FACTORS: dict[str, Factor] = {
 #: the three factors the paper calibrates (D, E, F)
 CALIBRATION_FACTORS = ("restitution", "static_friction", "rolling_friction")
 
+#: the particle-bucket factors of the mechanical calibration (PAPER section 5, steps 4-5)
+BUCKET_FACTORS: dict[str, Factor] = {
+    f.name: f
+    for f in (
+        Factor(
+            "bucket_restitution",
+            "Db",
+            "1",
+            0.0,
+            1.0,
+            True,
+            False,
+            0.05,
+            0.95,
+            "coefficient of restitution, particle-bucket",
+        ),
+        Factor("bucket_static_friction", "Eb", "1", 0.0, 2.0, description="static friction, particle-bucket"),
+        Factor(
+            "bucket_rolling_friction", "Fb", "1", 0.0, 1.0, description="rolling friction, particle-bucket"
+        ),
+    )
+}
+
 FRICTION_FACTORS = ("static_friction", "rolling_friction")
 
 
 def check_factor(name: str) -> Factor:
     """The :class:`Factor` called ``name``; InputError naming the known factors otherwise."""
+    known = {**SCREENING_FACTORS, **BUCKET_FACTORS}
     try:
-        return SCREENING_FACTORS[name]
+        return known[name]
     except KeyError:
-        raise InputError(
-            field="factor", value=name, allowed=f"one of {', '.join(SCREENING_FACTORS)}"
-        ) from None
+        raise InputError(field="factor", value=name, allowed=f"one of {', '.join(known)}") from None
 
 
 @dataclass
@@ -288,16 +311,18 @@ class ScreeningResult(Result):
     def to_dict(self) -> dict[str, Any]:
         """Effects, margin, active factors, curvature, ranking and conclusion as a plain dict
         (the response's unit; interactions keyed ``"a*b"``)."""
-        return to_jsonable({
-            "main_effects": dict(self.main_effects),
-            "interactions": {f"{a}*{b}": v for (a, b), v in self.interactions.items()},
-            "margin_of_error": self.margin_of_error,
-            "active": list(self.active),
-            "curvature": self.curvature,
-            "ranking": list(self.ranking),
-            "friction_dominates": self.friction_dominates,
-            "conclusion": self.conclusion,
-        })
+        return to_jsonable(
+            {
+                "main_effects": dict(self.main_effects),
+                "interactions": {f"{a}*{b}": v for (a, b), v in self.interactions.items()},
+                "margin_of_error": self.margin_of_error,
+                "active": list(self.active),
+                "curvature": self.curvature,
+                "ranking": list(self.ranking),
+                "friction_dominates": self.friction_dominates,
+                "conclusion": self.conclusion,
+            }
+        )
 
 
 def _lenth_margin(effects: np.ndarray, alpha: float = 0.05) -> float:

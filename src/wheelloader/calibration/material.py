@@ -43,7 +43,7 @@ __all__ = [
     "ContactCoefficients",
     "WallSpec",
     "BucketInteraction",
-    "BUCKET_FACTORS",
+    "BUCKET_FIELDS",
     "ReposeTestSpec",
     "BulkDensityTestSpec",
     "CalibrationSpec",
@@ -141,8 +141,8 @@ class BucketInteraction(ConfigModel):
         )
 
 
-#: factor name -> field of the ``bucket`` section (the mechanical calibration's factors)
-BUCKET_FACTORS: dict[str, str] = {
+#: bucket factor name -> its field in the ``bucket`` section (the mechanical calibration's factors)
+BUCKET_FIELDS: dict[str, str] = {
     "bucket_restitution": "restitution",
     "bucket_static_friction": "static_friction",
     "bucket_rolling_friction": "rolling_friction",
@@ -256,7 +256,7 @@ class BulkMaterial(ConfigModel):
 
     def with_factors(self, values: dict[str, float]) -> BulkMaterial:
         """A copy with screening/calibration factors replaced (names as in
-        ``designs.SCREENING_FACTORS``, or the bucket factors of :data:`BUCKET_FACTORS`)."""
+        ``designs.SCREENING_FACTORS``, or the bucket factors of :data:`BUCKET_FIELDS`)."""
         data = self.model_dump()
         where = {
             "poisson_ratio": ("material", "poisson_ratio"),
@@ -266,7 +266,7 @@ class BulkMaterial(ConfigModel):
             "static_friction": ("interaction", "static_friction"),
             "rolling_friction": ("interaction", "rolling_friction"),
         }
-        for name, key in BUCKET_FACTORS.items():
+        for name, key in BUCKET_FIELDS.items():
             where[name] = ("bucket", key)
         for name, value in values.items():
             if name not in where:
@@ -298,9 +298,9 @@ class BulkMaterial(ConfigModel):
         )
 
     def bucket_factor_values(self) -> dict[str, float]:
-        """The particle-bucket factors of :data:`BUCKET_FACTORS` (dimensionless)."""
+        """The particle-bucket factors of :data:`BUCKET_FIELDS` (dimensionless)."""
         b = self.bucket_interaction()
-        return {name: float(getattr(b, key)) for name, key in BUCKET_FACTORS.items()}
+        return {name: float(getattr(b, key)) for name, key in BUCKET_FIELDS.items()}
 
     # DEM objects ---------------------------------------------------------------
     def dem_objects(self) -> dict[str, Any]:

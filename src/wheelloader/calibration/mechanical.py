@@ -37,7 +37,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -45,7 +45,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..results import to_jsonable
-from .material import BUCKET_FACTORS, BulkMaterial, CalibrationRecord, save_bulk_material
+from .material import BUCKET_FIELDS, BulkMaterial, CalibrationRecord, save_bulk_material
 
 __all__ = [
     "MECHANICAL_BOUNDS",
@@ -82,7 +82,7 @@ def shovel_simulation(params: dict) -> dict:
     """Sweep/calibration simulator: one shoveling pass from a complete job input (SI units).
 
     ``params``: ``material`` (a :class:`BulkMaterial` as a mapping), the factor overrides by
-    name (:data:`~wheelloader.calibration.material.BUCKET_FACTORS` and the particle-particle
+    name (:data:`~wheelloader.calibration.material.BUCKET_FIELDS` and the particle-particle
     ``restitution``, ``static_friction``, ``rolling_friction``), ``machine`` (class name),
     ``pile`` (a :class:`~wheelloader.shovel.PileSpec` as a mapping), ``pile_cache`` (folder or
     None), ``trajectory`` (``time``, ``travel``, ``lift_stroke``, ``tilt_stroke`` lists [s, m]
@@ -91,14 +91,15 @@ def shovel_simulation(params: dict) -> dict:
     peak [m], payload [kg], fill factor, the pile's bulk density [kg/m^3] and face angle [deg],
     the curve features of :func:`~wheelloader.calibration.curves.curve_features`, the run's
     wall time [s], and the force curves every :data:`CURVE_INTERVAL` s as arrays
-    (``curve_time_s``, ``curve_lift_force_N``, ``curve_tilt_force_N``, ``curve_shovel_force_N``).
+    (``curve_time_s``, ``curve_lift_force_N``, ``curve_tilt_force_N``, ``curve_shovel_force_N``)
+    with the path they ran on (``curve_travel_m``, ``curve_lift_stroke_m``, ``curve_tilt_stroke_m``).
     """
     from ..bucket import load_class
     from ..config import validate_mapping
     from ..shovel import PileSpec, Trajectory, build_pile, simulate
     from .curves import curve_features
 
-    factors = {k: float(params[k]) for k in (*BUCKET_FACTORS, *_PARTICLE_FACTORS) if k in params}
+    factors = {k: float(params[k]) for k in (*BUCKET_FIELDS, *_PARTICLE_FACTORS) if k in params}
     material = validate_mapping(BulkMaterial, params["material"], "job input").with_factors(factors)
     machine = load_class(str(params["machine"]))
     spec = validate_mapping(PileSpec, params["pile"], "job input (pile)")
@@ -141,6 +142,9 @@ def shovel_simulation(params: dict) -> dict:
         "curve_lift_force_N": np.interp(grid, t, ser["lift_force_N"]),
         "curve_tilt_force_N": np.interp(grid, t, ser["tilt_force_N"]),
         "curve_shovel_force_N": np.interp(grid, t, ser["shovel_force_N"]),
+        "curve_travel_m": np.interp(grid, t, ser["travel_m"]),
+        "curve_lift_stroke_m": np.interp(grid, t, ser["lift_stroke_m"]),
+        "curve_tilt_stroke_m": np.interp(grid, t, ser["tilt_stroke_m"]),
     }
 
 
@@ -170,11 +174,11 @@ def mechanical_bounds(
     the material carries no such record)."""
     box = dict(bounds or MECHANICAL_BOUNDS)
     for name in box:
-        if name not in BUCKET_FACTORS and name not in _PARTICLE_FACTORS:
+        if name not in BUCKET_FIELDS and name not in _PARTICLE_FACTORS:
             raise InputError(
                 field="bounds",
                 value=name,
-                allowed=f"one of {', '.join((*BUCKET_FACTORS, *_PARTICLE_FACTORS))}",
+                allowed=f"one of {', '.join((*BUCKET_FIELDS, *_PARTICLE_FACTORS))}",
             )
     for name in particle_factors:
         if name not in _PARTICLE_FACTORS:
@@ -231,6 +235,7 @@ def calibrate_mechanical(
     progress: bool = True,
     window: float = 0.1,
     truth: Mapping[str, float] | None = None,
+    simulator: Callable[[dict], Mapping[str, Any]] | None = None,
 ) -> dict[str, Any]:
     """Fit the particle-bucket interaction of ``material`` on class ``machine_name``.
 
@@ -238,7 +243,8 @@ def calibrate_mechanical(
     the DEM runs follow their travel and strokes) or ``shovel_force`` [N] the measured peak
     shovel force (the DEM runs take the standard pass); ``method`` one of :data:`METHODS`;
     ``budget`` DEM runs (bayes: default 12); ``scale`` the pile's coarse-graining factor;
-    ``truth`` known factor values (a twin experiment: marked on the plots). Writes under
+    ``truth`` known factor values (a twin experiment: marked on the plots); ``simulator``
+    replaces :func:`shovel_simulation` (same inputs and outputs; no pile is built). Writes under
     ``out_dir`` the calibrated material YAML (with its ``bucket`` section and
     ``bucket_calibrated`` record), ``runs.csv``/``.parquet``, ``match.png`` (curves against
     curves), ``consistent_set.png`` and ``summary.json``; returns the summary (SI units).
@@ -274,7 +280,8 @@ def calibrate_mechanical(
     spec = default_pile_spec(machine, material, scale=scale)
     t0 = time.perf_counter()
     pile = None
-    if not particle_factors:  # one pile for every run: build it here, not in racing workers
+    if simulator is None and not particle_factors:
+        # one pile for every run: build it here, not in racing workers
         pile = build_pile(spec, material, cache_dir=cache, threads=threads, progress=progress)
     base = material.model_dump(mode="json", exclude={"bucket_calibrated", "description"})
     fixed: dict[str, Any] = {
@@ -295,7 +302,7 @@ def calibrate_mechanical(
     elif n_budget is None:
         n_budget = 12
     result = calibrate(
-        shovel_simulation,
+        simulator or shovel_simulation,
         targets,
         method=METHODS[method],
         bounds=box,

@@ -198,12 +198,14 @@ def class_table(
     threads: int | None = None,
     progress: bool = True,
     friction_angle_deg: float | None = None,
+    simulator: Any = None,
 ) -> ClassTable:
     """Run the standard pass of every class in ``classes`` (default all seven) with ``material``
     and tabulate it (module doc). ``measured`` rows are :class:`wheelloader.empirical.Measurement`
     (loader names as the classes); ``scale`` the piles' coarse-graining factor; ``store`` the
     sweep store (rerun: finished classes are reused); ``friction_angle_deg`` [deg] the
-    internal friction angle of the analytic model (default: the model's from the material).
+    internal friction angle of the analytic model (default: the model's from the material);
+    ``simulator`` replaces :func:`~wheelloader.calibration.mechanical.shovel_simulation`.
     """
     from ..bucket import load_class
     from ..calibration.mechanical import FORCE_TARGET, shovel_simulation
@@ -226,7 +228,7 @@ def class_table(
     st = ResultStore(store)
     report = run_sweep(
         jobs,
-        shovel_simulation,
+        simulator or shovel_simulation,
         st,
         workers=workers,
         scheduler=scheduler,
