@@ -244,13 +244,15 @@ def table(
     """The standard pass of every class with one material: DEM, Eq. 1 (paper K, refitted), analytic model."""
     from ..calibration.material import load_bulk_material
     from ..empirical.io import bundled_measurements_path, read_measurements
-    from ..shovel.table import class_table, write_table
+    from ..shovel.table import check_classes, check_scale, class_table, write_table
 
-    names = [c.strip() for c in classes.split(",") if c.strip()]
-    mat = load_bulk_material(material)
-    rows = read_measurements(measured if measured is not None else bundled_measurements_path())
+    names = check_classes([c for c in classes.split(",") if c.strip()])
+    check_scale(scale)
     if workers < 1:
         raise InputError(field="--workers", value=workers, allowed="at least 1")
+    n_threads = _threads(threads)
+    mat = load_bulk_material(material)
+    rows = read_measurements(measured if measured is not None else bundled_measurements_path())
     out = _out_dir(out)
     result = class_table(
         mat,
@@ -261,7 +263,7 @@ def table(
         pile_cache=cache,
         workers=workers,
         scheduler=scheduler,
-        threads=_threads(threads),
+        threads=n_threads,
         progress=not json_out,
     )
     files = write_table(result, out)

@@ -33,7 +33,19 @@ import numpy as np
 from ..errors import InputError
 from ..results import Result
 
-__all__ = ["ClassTable", "TableRow", "class_table", "table_jobs", "PAPER_K", "PAPER_K_DEPTH", "TABLE_COLUMNS"]
+__all__ = [
+    "ClassTable",
+    "TableRow",
+    "class_table",
+    "check_classes",
+    "check_scale",
+    "table_jobs",
+    "table_plots",
+    "write_table",
+    "PAPER_K",
+    "PAPER_K_DEPTH",
+    "TABLE_COLUMNS",
+]
 
 #: the paper's 5 t calibration of Eq. 1-2 (PAPER section 3): K and k
 PAPER_K = 4.7318
@@ -149,7 +161,8 @@ def table_jobs(
     return jobs
 
 
-def _classes(classes: Sequence[str]) -> list[str]:
+def check_classes(classes: Sequence[str]) -> list[str]:
+    """The class names, stripped and deduplicated (InputError naming ``--classes`` otherwise)."""
     from ..bucket.catalog import CLASS_NAMES
 
     out: list[str] = []
@@ -164,6 +177,13 @@ def _classes(classes: Sequence[str]) -> list[str]:
     if not out:
         raise InputError(field="--classes", value="", allowed="at least one class")
     return out
+
+
+def check_scale(scale: float) -> float:
+    """The coarse-graining factor [1] (InputError naming ``--scale`` unless in [1, 20])."""
+    if not (math.isfinite(float(scale)) and 1.0 <= float(scale) <= 20.0):
+        raise InputError(field="--scale", value=scale, allowed="1 to 20")
+    return float(scale)
 
 
 def _analytic(machine: Any, material: Any, res: Mapping[str, Any], depth: float, phi: float | None):
@@ -213,9 +233,8 @@ def class_table(
     from ..empirical.model import EmpiricalModel, calibrate
 
     t0 = time.perf_counter()
-    names = _classes(classes or ("3t", "5t", "7t", "9t", "12t", "15t", "35t"))
-    if not 1.0 <= float(scale) <= 20.0:
-        raise InputError(field="--scale", value=scale, allowed="1 to 20")
+    names = check_classes(classes or ("3t", "5t", "7t", "9t", "12t", "15t", "35t"))
+    check_scale(scale)
     measured = list(measured or [])
     by_loader = {m.loader: m for m in measured}
     unknown = sorted(set(by_loader) - set(names))
