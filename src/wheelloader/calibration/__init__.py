@@ -2,7 +2,8 @@
 
 The static calibration of a bulk material as a tool: (1) the particle density from a measured
 bulk density, (2) screening of the six material factors by a fractional factorial design,
-(3) restitution, static and rolling friction from a measured angle of repose:
+(3) restitution, static and rolling friction from a measured angle of repose; and the
+mechanical calibration (4-5) of the particle-bucket interaction from shoveling measurements:
 
 * :mod:`.angle` - angle of repose measured from a pile's free surface;
 * :mod:`.virtual_tests` - the virtual laboratory tests on the DEM engine, one module each
@@ -13,7 +14,11 @@ bulk density, (2) screening of the six material factors by a fractional factoria
 * :mod:`.calibrate` - :func:`calibrate` and the grid / bp / bayes calibrators (:mod:`.calibrators`,
   estimators in the manner of scikit-learn) and the consistent parameter set;
 * :mod:`.sweeps` - the resumable job runner (hash-keyed Parquet store, local pool or Dask);
-* :mod:`.plots` - main-effects, interaction and calibration plots (PNG).
+* :mod:`.plots` - main-effects, interaction and calibration plots (PNG);
+* :mod:`.curves` - measured shoveling curves (cylinder forces or pressures, strokes, travel;
+  repeats averaged) and their features;
+* :mod:`.mechanical` - the mechanical calibration: the particle-bucket interaction fitted to
+  a machine's cylinder curves or its peak shovel force on the DEM shoveling pass.
 
 Names are imported lazily so ``import wheelloader.calibration`` stays cheap and does not
 compile the DEM kernels.
@@ -58,6 +63,12 @@ _EXPORTS = {
     "ReposeTestResult": "virtual_tests",
     "BulkDensityResult": "virtual_tests",
     "demo_stage": "demo",
+    "MeasuredCurves": "curves",
+    "read_curves": "curves",
+    "curve_features": "curves",
+    "calibrate_mechanical": "mechanical",
+    "shovel_simulation": "mechanical",
+    "MECHANICAL_BOUNDS": "mechanical",
     "CalibrationDemoResult": "demo",
 }
 

@@ -7,7 +7,10 @@ DEM): :func:`build_pile` makes a settled pile of a :class:`~wheelloader.calibrat
 :func:`simulate` drives the bucket mesh on it through the pile and returns a
 :class:`ShovelResult` (shovel force, vertical force, hinge torque, payload, fill factor,
 lift- and tilt-cylinder forces and pressures over time, and their peaks);
-:func:`~wheelloader.shovel.output.write_outputs` writes the tables, plots and JSON.
+:func:`~wheelloader.shovel.output.write_outputs` writes the tables, plots and JSON;
+:func:`class_table` runs the standard pass of every loader class with one material beside
+the empirical Eq. 1 and :func:`bucket_force`, the analytic force model (F1-F5 of PAPER
+section 4 on the fundamental earthmoving equation).
 
     from wheelloader import shovel
     from wheelloader.bucket import load_class
@@ -22,9 +25,11 @@ Units: SI throughout (N, m, s, kg, Pa).
 
 from __future__ import annotations
 
+from .force_model import BucketForceBreakdown, bucket_force, force_along_insertion
 from .path import BucketPath, PassSpec, Trajectory, bucket_path, read_trajectory, standard_pass
 from .pile import Pile, PileSpec, build_pile, default_pile_spec, load_pile_spec
 from .simulate import SERIES_COLUMNS, ShovelResult, ShovelSummary, simulate
+from .table import ClassTable, class_table
 
 __all__ = [
     "Pile",
@@ -42,4 +47,9 @@ __all__ = [
     "ShovelSummary",
     "simulate",
     "SERIES_COLUMNS",
+    "BucketForceBreakdown",
+    "bucket_force",
+    "force_along_insertion",
+    "ClassTable",
+    "class_table",
 ]

@@ -3,7 +3,8 @@
 The calibrated material of the demo's calibration stage (or the bundled crushed ore) is
 built into the class's default pile (periodic slice, coarse-grained) and the 5 t bucket is
 driven through it on the standard S1 pass; the peak shovel force is set beside the
-empirical Eq. 1 with the paper's 5 t calibration (K = 4.7318, k = 1.013: 160 kN measured).
+empirical Eq. 1 with the paper's 5 t calibration (K = 4.7318, k = 1.013: 160 kN measured)
+and the analytic F1-F5 model (:mod:`wheelloader.shovel.force_model`) at the same depth.
 Files under ``out_dir/shovel/``. Units: SI (kN only in the headline).
 """
 
@@ -23,12 +24,15 @@ PAPER_5T_FORCE_N = 160e3
 
 @dataclass(frozen=True)
 class ShovelDemoResult(Result):
-    """What the shovel stage found (SI units): the DEM summary, the paper's measured force."""
+    """What the shovel stage found (SI units): the DEM summary, the paper's measured force, the
+    analytic F1-F5 model's force at the DEM's peak insertion depth and its shares."""
 
     material_file: str
     summary: dict[str, Any]
     paper_measured_force_N: float
     dem_over_measured: float
+    analytic_force_N: float
+    analytic_shares: dict[str, float]
     files: dict[str, str]
     headline: str
 
@@ -55,8 +59,15 @@ def demo_stage(
     files = write_outputs(result, out)
     s = result.summary
     ratio = s.peak_shovel_force_N / PAPER_5T_FORCE_N
+    from .force_model import bucket_force, material_parameters
+
+    analytic = bucket_force(machine, s.peak_insertion_depth_m, **material_parameters(material, pile))
     headline = (
         f"5 t pass: peak shovel force {s.peak_shovel_force_N / 1e3:.0f} kN at "
-        f"{s.peak_insertion_depth_m:.2f} m (paper measured 160 kN), payload {s.payload_kg / 1e3:.2f} t"
+        f"{s.peak_insertion_depth_m:.2f} m (paper measured 160 kN; analytic F1-F5 model "
+        f"{analytic.shovel_force_N / 1e3:.0f} kN), payload {s.payload_kg / 1e3:.2f} t"
     )
-    return ShovelDemoResult(str(material_file), s.to_dict(), PAPER_5T_FORCE_N, ratio, files, headline)
+    return ShovelDemoResult(
+        str(material_file), s.to_dict(), PAPER_5T_FORCE_N, ratio, analytic.shovel_force_N,
+        dict(analytic.shares), files, headline,
+    )

@@ -199,6 +199,9 @@ def _analytic(machine: Any, material: Any, res: Mapping[str, Any], depth: float,
         params["bulk_density"] = float(rho)
     if face is not None and math.isfinite(face):
         params["face_angle_deg"] = float(face)
+    height = res.get("pile_height_m")
+    if height is not None and math.isfinite(height):
+        params["pile_height"] = float(height)
     if phi is not None:
         params["friction_angle_deg"] = float(phi)
     b = force_model.bucket_force(machine, depth, **params)
