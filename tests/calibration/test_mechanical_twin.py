@@ -114,6 +114,12 @@ def test_mechanical_twin(truth_pass, noise_seed, design_seed):
         err = sim[f"{cyl}_peak_N"] / truth[f"{cyl}_peak_N"] - 1.0
         assert abs(err) < 0.03, f"{cyl} peak {err:+.2%} off the truth"
     assert summary["contains_truth"], (summary["params"], summary["consistent_ranges"])
+    # the bucket coefficients reach the DEM: the runs' peaks differ (bucket friction 0.2 against
+    # 1.0 moves the 5 t peak lift force by ~15 % at s = 6)
+    import pandas as pd
+
+    runs = pd.read_csv(summary["files"]["runs_csv"])
+    assert runs["lift_peak_N"].max() / runs["lift_peak_N"].min() - 1.0 > 0.05
     # the calibrated YAML reads back with its bucket section
     from wheelloader.calibration.material import load_bulk_material
 

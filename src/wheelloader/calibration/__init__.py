@@ -68,7 +68,6 @@ _EXPORTS = {
     "curve_features": "curves",
     "calibrate_mechanical": "mechanical",
     "shovel_simulation": "mechanical",
-    "MECHANICAL_BOUNDS": "mechanical",
     "CalibrationDemoResult": "demo",
 }
 

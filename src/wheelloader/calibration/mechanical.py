@@ -251,6 +251,7 @@ def calibrate_mechanical(
     """
     from ..bucket import load_class
     from ..shovel import build_pile, default_pile_spec
+    from ..shovel.pile import code_version
     from .calibrate import calibrate
     from .plots import consistent_set_plot, curve_match_plot
     from .sweeps import ResultStore
@@ -291,6 +292,7 @@ def calibrate_mechanical(
         "pile_cache": str(cache),
         "trajectory": _trajectory_params(curves),
         "window": float(window),
+        "code": code_version(),
     }
     if threads is not None:
         fixed["threads"] = int(threads)

@@ -27,6 +27,7 @@ time of the coarse spheres (proportional to s). Units: SI throughout.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
@@ -153,6 +154,26 @@ def _engine_version() -> str:
 
     h = hashlib.sha256(str(getattr(wheelloader, "__version__", "0")).encode())
     h.update(Path(__file__).read_bytes())  # the pile-building code itself
+    h.update(_cache.kernel_digest().encode())
+    return h.hexdigest()[:16]
+
+
+def code_version() -> str:
+    """Stamp of the code a shoveling run depends on: the package version, the sources of
+    ``wheelloader.shovel`` and of the mechanical calibration's simulator, and the DEM kernels'
+    digest. Sweep jobs of shovel passes carry it, so a changed code never reuses stale runs."""
+    import wheelloader
+
+    from ..dem import _cache
+
+    h = hashlib.sha256(str(getattr(wheelloader, "__version__", "0")).encode())
+    here = Path(__file__).parent
+    for src in sorted(here.glob("*.py")) + [
+        here.parent / "calibration" / "mechanical.py",
+        here.parent / "calibration" / "curves.py",
+    ]:
+        h.update(src.name.encode())
+        h.update(src.read_bytes())
     h.update(_cache.kernel_digest().encode())
     return h.hexdigest()[:16]
 
@@ -403,14 +424,17 @@ def build_pile(
 
     ``material`` is a :class:`~wheelloader.calibration.BulkMaterial` at its own particle size
     (the pile scales it by ``spec.scale``). With ``cache_dir`` a pile with the same key is
-    read back instead of rebuilt. Raises InputError for a pile too narrow or too low for its
+    read back instead of rebuilt (carrying ``material``, whose bucket section the key leaves
+    out). Raises InputError for a pile too narrow or too low for its
     particles, or one with more than ``spec.max_particles`` particles.
     """
 
     key = pile_key(spec, material)
     cache = Path(cache_dir) / f"pile-{key}.npz" if cache_dir is not None else None
     if cache is not None and cache.exists():
-        return Pile.load(cache)
+        # the key leaves out what the pile does not depend on (the bucket interaction, the
+        # records): the pile returned carries the caller's material, not the builder's
+        return dataclasses.replace(Pile.load(cache), material=material)
     t0 = time.perf_counter()
     coarse = material_for_scale(material, spec.scale)
     target_angle, note = _face_angle_target(spec, material)

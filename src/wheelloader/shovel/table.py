@@ -141,7 +141,7 @@ def table_jobs(
     :func:`~wheelloader.calibration.mechanical.shovel_simulation`)."""
     from ..bucket import load_class
     from ..calibration.sweeps import Job
-    from .pile import default_pile_spec
+    from .pile import code_version, default_pile_spec
 
     base = material.model_dump(mode="json", exclude={"bucket_calibrated", "description"})
     jobs = []
@@ -154,6 +154,7 @@ def table_jobs(
             "pile_cache": None if pile_cache is None else str(pile_cache),
             "trajectory": None,
             "window": float(window),
+            "code": code_version(),
         }
         if threads is not None:
             params["threads"] = int(threads)
