@@ -653,13 +653,18 @@ class BayesCalibrator(Calibrator):
             ev([problem.point(cand[int(np.argmax(ei))])], "sequential")
 
     def _verify(self, problem: _Problem, gps, best):
-        """One run at the GP inversion; it replaces ``best`` (x, outputs, mismatch) when within tolerance."""
+        """One run at the GP inversion; it replaces ``best`` (x, outputs, mismatch) when within
+        tolerance, or when it misses by less than ``best``."""
         tgts = problem.targets
         inv = _gp_inversion(gps, problem.tvals, problem.scales, best[0], problem.lo, problem.hi, self.seed)
         res = problem.evaluate([problem.point(inv)], "verify")[0]
-        if res is not None and mismatch(res, tgts) <= 1.0:
+        if res is not None:
+            m = mismatch(res, tgts)
             simulated = {t.name: float(res[t.name]) for t in tgts}
-            return (inv, simulated, mismatch(res, tgts)), "result: the GP inversion, verified by one run"
+            if m <= 1.0:
+                return (inv, simulated, m), "result: the GP inversion, verified by one run"
+            if m < best[2]:  # missed, but still the closest run of all
+                return (inv, simulated, m), "the GP inversion missed but came closest; result: that run"
         return best, "the GP inversion's verification run missed; result: the closest run"
 
     def _explore(self, problem: _Problem, n_budget: int, x, y, gps):
