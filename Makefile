@@ -22,7 +22,7 @@ test: $(STAMP)
 	$(PY) -m pytest -m "not validation"
 
 # the long validation runs: the shoveling simulation (blade draft, statics, LIGGGHTS, scale
-# studies) and the calibration's twin experiment on the DEM
+# studies) and the calibrations' twin experiments on the DEM (static and mechanical)
 validate: $(STAMP)
 	$(PY) -m pytest -m validation
 
