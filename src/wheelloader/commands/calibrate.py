@@ -83,9 +83,17 @@ def bulk(
     check_calibration_request(method, repose_angle, tolerance, bulk_density, pedestal_angle, count)
     cfg = load_bulk_material(material)
     options = {
-        "bulk_density": bulk_density, "pedestal_angle": pedestal_angle, "method": method, "budget": budget,
-        "tolerance": tolerance, "out_dir": out, "seed": seed, "count": count, "workers": workers,
-        "scheduler": _scheduler(scheduler, dask_cluster), "progress": progress and not json_out,
+        "bulk_density": bulk_density,
+        "pedestal_angle": pedestal_angle,
+        "method": method,
+        "budget": budget,
+        "tolerance": tolerance,
+        "out_dir": out,
+        "seed": seed,
+        "count": count,
+        "workers": workers,
+        "scheduler": _scheduler(scheduler, dask_cluster),
+        "progress": progress and not json_out,
         "source": str(material),
     }
     summary = calibrate_bulk_material(cfg, repose_angle, **options)
@@ -103,14 +111,16 @@ def mechanical(
         None, "--measured", help="Measured shoveling curves CSV (repeat the option for repeats: averaged)."
     ),
     shovel_force_kn: float | None = typer.Option(
-        None, "--shovel-force-kn", help="Measured peak shovel force [kN] when no curves are given."
+        None, "--shovel-force-kn", help="Measured peak shovel force (kN) when no curves are given."
     ),
     method: str = typer.Option("bayes", "--method", help="factorial | bp | bayes."),
     budget: int | None = typer.Option(None, "--budget", help="Most DEM runs (bayes, default 12)."),
     particle_factor: list[str] = typer.Option(
         None, "--particle-factor", help="Also fit this particle-particle factor (repose-consistent range)."
     ),
-    scale: float = typer.Option(5.0, "--scale", help="Coarse-graining factor of the pile's particles [1]."),
+    scale: float = typer.Option(
+        5.0, "--scale", help="Coarse-graining factor s of the particle size (1 = as in the file)."
+    ),
     out: Path = typer.Option(Path("out/mechanical"), "--out", help="Output directory."),
     pile_cache: Path | None = typer.Option(
         None, "--pile-cache", help="Pile cache folder (default OUT/pile-cache)."
@@ -141,14 +151,28 @@ def mechanical(
     force = None if shovel_force_kn is None else shovel_force_kn * 1e3
     cfg = load_bulk_material(material)
     summary = calibrate_mechanical(
-        cfg, machine.name, curves=curves, shovel_force=force, method=method, budget=budget,
-        particle_factors=tuple(particle_factor or ()), scale=scale, out_dir=out, pile_cache=pile_cache,
-        seed=seed, workers=workers, threads=threads, scheduler=_scheduler(scheduler, dask_cluster),
+        cfg,
+        machine.name,
+        curves=curves,
+        shovel_force=force,
+        method=method,
+        budget=budget,
+        particle_factors=tuple(particle_factor or ()),
+        scale=scale,
+        out_dir=out,
+        pile_cache=pile_cache,
+        seed=seed,
+        workers=workers,
+        threads=threads,
+        scheduler=_scheduler(scheduler, dask_cluster),
         progress=progress and not json_out,
     )
     rows = [(f, summary["params"][f]) for f in summary["factors"]]
-    rows += [(f"{k} (target {summary['targets'][k] / 1e3:.1f} kN)", f"{v / 1e3:.1f} kN")
-             for k, v in summary["simulated"].items() if k in summary["targets"]]
+    rows += [
+        (f"{k} (target {summary['targets'][k] / 1e3:.1f} kN)", f"{v / 1e3:.1f} kN")
+        for k, v in summary["simulated"].items()
+        if k in summary["targets"]
+    ]
     rows += [
         (k, f"{v:+.1%}" if k.endswith("_error") else f"{v / 1e3:.1f} kN") for k, v in summary["match"].items()
     ]
@@ -173,10 +197,19 @@ _BULK_ROWS = (
 
 
 #: table label -> result field of ``calibrate repose`` and ``calibrate density``
-_REPOSE_ROWS = {"angle [deg]": "angle_deg", "spread over sectors [deg]": "angle_spread_deg",
-                "particles": "particles", "removed": "removed", "wall time [s]": "runtime_s"}
-_DENSITY_ROWS = {"bulk density [kg/m^3]": "bulk_density_kg_m3", "solid fraction": "solid_fraction",
-                 "particles": "particles", "wall time [s]": "runtime_s"}
+_REPOSE_ROWS = {
+    "angle [deg]": "angle_deg",
+    "spread over sectors [deg]": "angle_spread_deg",
+    "particles": "particles",
+    "removed": "removed",
+    "wall time [s]": "runtime_s",
+}
+_DENSITY_ROWS = {
+    "bulk density [kg/m^3]": "bulk_density_kg_m3",
+    "solid fraction": "solid_fraction",
+    "particles": "particles",
+    "wall time [s]": "runtime_s",
+}
 
 
 def _fields(result: Any, rows: dict[str, str]) -> list[tuple[str, Any]]:
@@ -255,8 +288,13 @@ def screen(
 
     cfg = load_bulk_material(material)
     options = {
-        "out_dir": out, "kind": kind, "center_points": center_points, "seed": seed, "count": count,
-        "workers": workers, "scheduler": _scheduler(scheduler, dask_cluster),
+        "out_dir": out,
+        "kind": kind,
+        "center_points": center_points,
+        "seed": seed,
+        "count": count,
+        "workers": workers,
+        "scheduler": _scheduler(scheduler, dask_cluster),
         "progress": progress and not json_out,
     }
     summary = screen_material(cfg, **options)
