@@ -202,6 +202,16 @@ def test_shovel_force_target_fixes_friction_not_restitution(tmp_path) -> None:
     assert hi - lo > 0.5 * (0.8 - 0.2)
 
 
+def test_static_calibration_refuses_bucket_factors() -> None:
+    data = load_bulk_material(ORE).model_dump()
+    data["calibration"]["bounds"]["bucket_static_friction"] = (0.2, 1.0)
+    from wheelloader.calibration.material import BulkMaterial
+    from wheelloader.config import validate_mapping
+
+    with pytest.raises(InputError, match="calibrate mechanical"):
+        validate_mapping(BulkMaterial, data)
+
+
 def test_particle_factors_come_from_the_static_consistent_set() -> None:
     cal = load_bulk_material(CALIBRATED)
     box = mechanical_bounds(cal, particle_factors=["static_friction"])
@@ -214,6 +224,7 @@ def test_particle_factors_come_from_the_static_consistent_set() -> None:
 
 def test_bad_requests_are_refused_before_any_run(curves, tmp_path) -> None:
     material = load_bulk_material(ORE)
+    n = CALLS["n"]
     with pytest.raises(InputError, match="exactly one"):
         calibrate_mechanical(material, "5t", out_dir=tmp_path, simulator=standin)
     with pytest.raises(InputError, match="exactly one"):
@@ -226,7 +237,7 @@ def test_bad_requests_are_refused_before_any_run(curves, tmp_path) -> None:
         )
     with pytest.raises(InputError, match="class"):
         calibrate_mechanical(material, "6t", shovel_force=1e5, out_dir=tmp_path, simulator=standin)
-    assert CALLS["n"] >= 0
+    assert CALLS["n"] == n  # refused before any simulator run
 
 
 runner = CliRunner()

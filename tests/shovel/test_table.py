@@ -87,6 +87,20 @@ def test_table_columns_against_the_paper(tmp_path) -> None:
         assert Path(files[key]).stat().st_size > 1000
 
 
+def nan_standin(params: dict) -> dict:
+    """A pass whose payload and fill factor came out NaN (no payload samples)."""
+    return {**standin(params), "payload_kg": float("nan"), "fill_factor": float("nan")}
+
+
+def test_nan_results_stay_nan_in_the_table(tmp_path) -> None:
+    t = class_table(
+        load_bulk_material(ORE), ["5t"], store=tmp_path / "s", progress=False, simulator=nan_standin
+    )
+    r = t.rows[0]
+    assert r.payload_kg != r.payload_kg and r.fill_factor != r.fill_factor  # NaN, not a crash
+    assert r.dem_force_N == pytest.approx(FACTOR * eq1("5t"))
+
+
 def test_table_resumes_from_its_store(tmp_path) -> None:
     mat = load_bulk_material(ORE)
     kw = dict(store=tmp_path / "store", progress=False, simulator=standin)

@@ -21,7 +21,8 @@ name:
           simulated run lies within the tolerance of every target or the budget is spent;
           then one verification run at the GP's inversion (the point whose predicted
           response best hits the target), which becomes the result when it is within
-          tolerance (the GP mean averages the seed scatter of the runs around it).
+          tolerance (the GP mean averages the seed scatter of the runs around it), or
+          when it misses by less than every other run.
 
 Identifiability: one repose angle cannot pin three parameters - a whole surface of
 (restitution, static friction, rolling friction) gives the same angle. Every method

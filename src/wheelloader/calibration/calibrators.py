@@ -549,7 +549,7 @@ class BayesCalibrator(Calibrator):
     16) is spent; one run of the budget is kept for a *verification run* at the GP's inversion
     (the point minimising the expected squared mismatch ``sum(((mu - target)^2 + sd^2) / tol^2)``
     near the best run: the GP mean averages the scatter of the runs around it), which becomes
-    the result when it is within tolerance.
+    the result when it is within tolerance, or when it misses by less than every other run.
 
     ``seed_scatter`` (per target name, the target's unit) the known seed-to-seed standard
     deviation of one simulator run: the GP noise is kept at or above it (see
@@ -658,8 +658,8 @@ class BayesCalibrator(Calibrator):
         tgts = problem.targets
         inv = _gp_inversion(gps, problem.tvals, problem.scales, best[0], problem.lo, problem.hi, self.seed)
         res = problem.evaluate([problem.point(inv)], "verify")[0]
-        if res is not None:
-            m = mismatch(res, tgts)
+        m = mismatch(res, tgts) if res is not None else math.nan
+        if math.isfinite(m):
             simulated = {t.name: float(res[t.name]) for t in tgts}
             if m <= 1.0:
                 return (inv, simulated, m), "result: the GP inversion, verified by one run"

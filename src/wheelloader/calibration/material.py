@@ -219,11 +219,18 @@ class CalibrationSpec(ConfigModel):
             check_bounds(self.bounds)
         except InputError as exc:
             raise ValueError(str(exc)) from None
+        bucket = [name for name in self.bounds if name in BUCKET_FIELDS]
+        if bucket:  # the repose test never touches the bucket: such a factor would be searched blind
+            raise ValueError(
+                f"{', '.join(bucket)}: a particle-bucket factor is calibrated by `wheelloader calibrate "
+                "mechanical`, not by the repose test"
+            )
         return self
 
 
 class CalibrationRecord(ConfigModel):
-    """How a calibrated file was obtained (written by ``wheelloader calibrate bulk``)."""
+    """How a calibrated file was obtained (written by ``wheelloader calibrate bulk`` as
+    ``calibrated`` and by ``wheelloader calibrate mechanical`` as ``bucket_calibrated``)."""
 
     method: str
     targets: dict[str, float]

@@ -121,7 +121,9 @@ def shovel_simulation(params: dict) -> dict:
     res = simulate(machine, pile, trajectory, threads=threads, progress=False, window=window)
     s, ser = res.summary, res.series
     t = np.asarray(ser["time_s"])
-    feats = curve_features(t, ser["lift_force_N"], ser["tilt_force_N"], window=window)
+    # the cylinder forces of the pass are already averaged over ``window`` (assemble): a second
+    # average would lower the simulated peaks against the measured ones, averaged once
+    feats = curve_features(t, ser["lift_force_N"], ser["tilt_force_N"], window=0.0)
     grid = np.arange(0.0, float(t[-1]) + 1e-12, CURVE_INTERVAL)
     return {
         FORCE_TARGET: s.peak_shovel_force_N,
@@ -420,7 +422,7 @@ def _match(
 
     out: dict[str, float] = {}
     for name, value in targets.items():
-        if name in simulated and _finite(simulated[name]):
+        if name in simulated and _finite(simulated[name]) and value != 0:
             out[f"{name}_error"] = float(simulated[name]) / value - 1.0
     if curves is not None and arrays:
         t = np.asarray(arrays["curve_time_s"])

@@ -59,15 +59,26 @@ def demo_stage(
     files = write_outputs(result, out)
     s = result.summary
     ratio = s.peak_shovel_force_N / PAPER_5T_FORCE_N
+    from ..errors import InputError
     from .force_model import bucket_force, material_parameters
 
-    analytic = bucket_force(machine, s.peak_insertion_depth_m, **material_parameters(material, pile))
+    try:  # a pile whose face or density could not be measured has no analytic figure
+        analytic = bucket_force(machine, s.peak_insertion_depth_m, **material_parameters(material, pile))
+        analytic_force, analytic_shares = analytic.shovel_force_N, dict(analytic.shares)
+    except InputError:
+        analytic_force, analytic_shares = float("nan"), {}
     headline = (
         f"5 t pass: peak shovel force {s.peak_shovel_force_N / 1e3:.0f} kN at "
         f"{s.peak_insertion_depth_m:.2f} m (paper measured 160 kN; analytic F1-F5 model "
-        f"{analytic.shovel_force_N / 1e3:.0f} kN), payload {s.payload_kg / 1e3:.2f} t"
+        f"{analytic_force / 1e3:.0f} kN), payload {s.payload_kg / 1e3:.2f} t"
     )
     return ShovelDemoResult(
-        str(material_file), s.to_dict(), PAPER_5T_FORCE_N, ratio, analytic.shovel_force_N,
-        dict(analytic.shares), files, headline,
+        str(material_file),
+        s.to_dict(),
+        PAPER_5T_FORCE_N,
+        ratio,
+        analytic_force,
+        analytic_shares,
+        files,
+        headline,
     )

@@ -31,6 +31,7 @@ import dataclasses
 import hashlib
 import json
 import math
+import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -159,19 +160,24 @@ def _engine_version() -> str:
 
 
 def code_version() -> str:
-    """Stamp of the code a shoveling run depends on: the package version, the sources of
-    ``wheelloader.shovel`` and of the mechanical calibration's simulator, and the DEM kernels'
-    digest. Sweep jobs of shovel passes carry it, so a changed code never reuses stale runs."""
+    """Stamp of the code a shoveling run depends on: the package version, the sources of the
+    pass (pile, path, simulate, measure), of the simulator and the material file model, of
+    ``wheelloader.bucket`` and its catalog data, of ``wheelloader.dem`` and the kernels' digest.
+    Sweep jobs of shovel passes carry it, so changed code does not reuse stale runs."""
     import wheelloader
 
     from ..dem import _cache
 
     h = hashlib.sha256(str(getattr(wheelloader, "__version__", "0")).encode())
-    here = Path(__file__).parent
-    for src in sorted(here.glob("*.py")) + [
-        here.parent / "calibration" / "mechanical.py",
-        here.parent / "calibration" / "curves.py",
-    ]:
+    pkg = Path(__file__).parent.parent
+    # what a pass imports: the shovel run itself, the simulator, the material, the bucket and
+    # its catalog data, and the engine (its kernels by their digest below); not the table,
+    # the demo or the analytic model, which only read results
+    sources = [pkg / "shovel" / f for f in ("pile.py", "path.py", "simulate.py", "measure.py")]
+    sources += [pkg / "calibration" / f for f in ("mechanical.py", "curves.py", "material.py")]
+    sources += sorted((pkg / "bucket").glob("*.py")) + sorted((pkg / "data" / "bucket").glob("*"))
+    sources += sorted((pkg / "dem").glob("*.py"))
+    for src in (p for p in sources if p.is_file()):
         h.update(src.name.encode())
         h.update(src.read_bytes())
     h.update(_cache.kernel_digest().encode())
@@ -255,7 +261,7 @@ class Pile(Result):
         meta = self.to_dict()
         meta["spec"] = self.spec.model_dump()
         meta["material"] = self.material.model_dump()
-        tmp = path.with_name(path.name + ".part.npz")
+        tmp = path.with_name(f"{path.name}.{os.getpid()}.part.npz")  # workers may build one pile at once
         np.savez_compressed(
             tmp,
             positions=self.positions,

@@ -180,6 +180,12 @@ def check_classes(classes: Sequence[str]) -> list[str]:
     return out
 
 
+def _num(res: Mapping[str, Any], key: str) -> float:
+    """A stored result as float: NaN where it is missing or stored as None (a NaN result)."""
+    v = res.get(key)
+    return math.nan if v is None else float(v)
+
+
 def check_scale(scale: float) -> float:
     """The coarse-graining factor [1] (InputError naming ``--scale`` unless in [1, 20])."""
     if not (math.isfinite(float(scale)) and 1.0 <= float(scale) <= 20.0):
@@ -275,9 +281,13 @@ def class_table(
             failed[name] = rec.get("error", "not run")
         B, L1 = machine.bucket_width, machine.bucket_depth
         depth = PAPER_K_DEPTH * L1
-        dem = float(res.get(FORCE_TARGET, math.nan)) if res else math.nan
+        dem = _num(res, FORCE_TARGET)
         emp, emp_re = paper.predict(B, L1), refit.predict(B, L1)
-        ana, shares = _analytic(machine, material, res, depth, friction_angle_deg) if res else (math.nan, {})
+        ana, shares = (
+            _analytic(machine, material, res, depth, friction_angle_deg)
+            if math.isfinite(dem)
+            else (math.nan, {})
+        )
         meas = by_loader[name].shovel_force if name in by_loader else math.nan
 
         def err(v: float, ref: float) -> float:
@@ -290,7 +300,7 @@ def class_table(
                 bucket_depth_m=L1,
                 insertion_depth_m=depth,
                 dem_force_N=dem,
-                dem_peak_insertion_m=float(res.get("peak_insertion_depth_m", math.nan)),
+                dem_peak_insertion_m=_num(res, "peak_insertion_depth_m"),
                 empirical_paper_K_N=emp,
                 empirical_refit_N=emp_re,
                 analytic_N=ana,
@@ -299,8 +309,8 @@ def class_table(
                 empirical_paper_K_error=err(emp, meas),
                 empirical_refit_error=err(emp_re, meas),
                 analytic_vs_dem=err(ana, dem),
-                payload_kg=float(res.get("payload_kg", math.nan)),
-                fill_factor=float(res.get("fill_factor", math.nan)),
+                payload_kg=_num(res, "payload_kg"),
+                fill_factor=_num(res, "fill_factor"),
                 particles=int(res.get("particles", 0) or 0),
                 wall_time_s=float(rec.get("runtime_s", math.nan)) if rec else math.nan,
                 analytic_shares=shares,
