@@ -121,9 +121,10 @@ def shovel_simulation(params: dict) -> dict:
     res = simulate(machine, pile, trajectory, threads=threads, progress=False, window=window)
     s, ser = res.summary, res.series
     t = np.asarray(ser["time_s"])
-    # the cylinder forces of the pass are already averaged over ``window`` (assemble): a second
-    # average would lower the simulated peaks against the measured ones, averaged once
-    feats = curve_features(t, ser["lift_force_N"], ser["tilt_force_N"], window=0.0)
+    # the pass's cylinder forces are already averaged over ``window`` (assemble); averaging them
+    # again here, as the measured curves are, keeps the twin experiment consistent but lowers
+    # a sharp simulated peak against a measured one averaged once (an open point)
+    feats = curve_features(t, ser["lift_force_N"], ser["tilt_force_N"], window=window)
     grid = np.arange(0.0, float(t[-1]) + 1e-12, CURVE_INTERVAL)
     return {
         FORCE_TARGET: s.peak_shovel_force_N,
