@@ -80,24 +80,29 @@ class SolidProperties(ConfigModel):
     shear_modulus_pa: float = quantity(1e7, unit="Pa", gt=0, le=1e12, description="shear modulus")
 
 
-class ContactCoefficients(ConfigModel):
-    """Particle-particle contact coefficients (EDEM's interaction table)."""
-
-    restitution: float = quantity(0.5, unit="1", gt=0, le=1, description="coefficient of restitution")
-    static_friction: float = quantity(0.5, unit="1", ge=0, le=2, description="static friction coefficient")
-    rolling_friction: float = quantity(0.1, unit="1", ge=0, le=1, description="rolling friction coefficient")
-    rolling_model: Literal["edem_standard", "cdt", "epsd"] = "edem_standard"
+class _AsInteraction:
+    """``dem_interaction`` for a model with ``restitution``, ``static_friction`` and
+    ``rolling_friction`` fields (dimensionless)."""
 
     def dem_interaction(self, rolling_model: str) -> Any:
         """These coefficients as a ``dem.Interaction`` with ``rolling_model``."""
         from .. import dem
 
         return dem.Interaction(
-            restitution=self.restitution,
-            static_friction=self.static_friction,
-            rolling_friction=self.rolling_friction,
+            restitution=self.restitution,  # type: ignore[attr-defined]
+            static_friction=self.static_friction,  # type: ignore[attr-defined]
+            rolling_friction=self.rolling_friction,  # type: ignore[attr-defined]
             rolling_model=rolling_model,
         )
+
+
+class ContactCoefficients(_AsInteraction, ConfigModel):
+    """Particle-particle contact coefficients (EDEM's interaction table)."""
+
+    restitution: float = quantity(0.5, unit="1", gt=0, le=1, description="coefficient of restitution")
+    static_friction: float = quantity(0.5, unit="1", ge=0, le=2, description="static friction coefficient")
+    rolling_friction: float = quantity(0.1, unit="1", ge=0, le=1, description="rolling friction coefficient")
+    rolling_model: Literal["edem_standard", "cdt", "epsd"] = "edem_standard"
 
 
 class WallSpec(SolidProperties, ContactCoefficients):
@@ -116,7 +121,7 @@ class WallSpec(SolidProperties, ContactCoefficients):
     )
 
 
-class BucketInteraction(ConfigModel):
+class BucketInteraction(_AsInteraction, ConfigModel):
     """Particle-bucket contact coefficients (EDEM's interaction table, particle against the
     bucket's steel). The bucket's solid properties are the ``wall`` ones; the rolling model is
     the particles'."""
@@ -128,17 +133,6 @@ class BucketInteraction(ConfigModel):
     rolling_friction: float = quantity(
         0.05, unit="1", ge=0, le=1, description="particle-bucket rolling friction coefficient"
     )
-
-    def dem_interaction(self, rolling_model: str) -> Any:
-        """These coefficients as a ``dem.Interaction`` with ``rolling_model``."""
-        from .. import dem
-
-        return dem.Interaction(
-            restitution=self.restitution,
-            static_friction=self.static_friction,
-            rolling_friction=self.rolling_friction,
-            rolling_model=rolling_model,
-        )
 
 
 #: bucket factor name -> its field in the ``bucket`` section (the mechanical calibration's factors)

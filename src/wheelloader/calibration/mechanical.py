@@ -45,7 +45,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..results import to_jsonable
-from .material import BUCKET_FIELDS, BulkMaterial, CalibrationRecord, save_bulk_material
+from .material import BUCKET_FIELDS, BulkMaterial, save_bulk_material
 
 __all__ = [
     "MECHANICAL_BOUNDS",
@@ -258,6 +258,7 @@ def calibrate_mechanical(
     from .calibrate import calibrate
     from .plots import consistent_set_plot, curve_match_plot
     from .sweeps import ResultStore
+    from .workflow import calibration_record, write_runs
 
     if method not in METHODS:
         raise InputError(field="--method", value=method, allowed=f"one of {', '.join(METHODS)}")
@@ -325,20 +326,10 @@ def calibrate_mechanical(
     runs = result.runs
     best_key = _closest_run(runs, result.factors, result.params)
     arrays = store.load_arrays(best_key) if best_key else {}
-    record = CalibrationRecord(
-        method=method,
-        targets={t.name: t.value for t in result.targets},
-        simulated={k: float(v) for k, v in result.simulated.items() if _finite(v)},
-        dem_runs=result.dem_runs,
-        converged=result.converged,
-        consistent_ranges={k: v for k, v in result.consistent_ranges.items() if np.all(np.isfinite(v))},
-        note=result.note,
-    )
+    record = calibration_record(result, method)
     calibrated = material.with_factors(result.params).model_copy(update={"bucket_calibrated": record})
     files = {"material": str(save_bulk_material(calibrated, out / f"{material.name}-bucket-calibrated.yaml"))}
-    runs.to_csv(out / "runs.csv", index=False)
-    runs.to_parquet(out / "runs.parquet", index=False)
-    files["runs_csv"], files["runs_parquet"] = str(out / "runs.csv"), str(out / "runs.parquet")
+    files.update(write_runs(result, out))
     match = _match(curves, arrays, result.simulated, targets)
     if arrays:
         files["match_plot"] = str(

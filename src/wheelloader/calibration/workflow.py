@@ -22,7 +22,30 @@ __all__ = [
     "check_calibration_request",
     "screen_material",
     "write_calibration_outputs",
+    "calibration_record",
+    "write_runs",
 ]
+
+
+def calibration_record(result: CalibrationResult, method: str | None = None) -> CalibrationRecord:
+    """The record a calibrated material file keeps of ``result`` (``method`` names it, default
+    the calibrator's): targets, finite simulated outputs, runs, convergence, consistent ranges."""
+    return CalibrationRecord(
+        method=method or result.method,
+        targets={t.name: t.value for t in result.targets},
+        simulated={k: float(v) for k, v in result.simulated.items() if np.isfinite(v)},
+        dem_runs=result.dem_runs,
+        converged=result.converged,
+        consistent_ranges={k: v for k, v in result.consistent_ranges.items() if np.all(np.isfinite(v))},
+        note=result.note,
+    )
+
+
+def write_runs(result: CalibrationResult, out_dir: Path) -> dict[str, str]:
+    """Every run of ``result`` as ``runs.csv`` and ``runs.parquet`` under ``out_dir``; the paths."""
+    result.runs.to_csv(out_dir / "runs.csv", index=False)
+    result.runs.to_parquet(out_dir / "runs.parquet", index=False)
+    return {"runs_csv": str(out_dir / "runs.csv"), "runs_parquet": str(out_dir / "runs.parquet")}
 
 
 def write_calibration_outputs(
@@ -32,22 +55,10 @@ def write_calibration_outputs(
     from .plots import calibration_history_plot, consistent_set_plot
 
     out_dir.mkdir(parents=True, exist_ok=True)
-    record = CalibrationRecord(
-        method=result.method,
-        targets={t.name: t.value for t in result.targets},
-        simulated={k: float(v) for k, v in result.simulated.items() if np.isfinite(v)},
-        dem_runs=result.dem_runs,
-        converged=result.converged,
-        consistent_ranges={k: v for k, v in result.consistent_ranges.items() if np.all(np.isfinite(v))},
-        note=result.note,
-    )
-    calibrated = cfg.with_factors(result.params).model_copy(update={"calibrated": record})
+    calibrated = cfg.with_factors(result.params).model_copy(update={"calibrated": calibration_record(result)})
     files = {"material": str(save_bulk_material(calibrated, out_dir / f"{cfg.name}-calibrated.yaml"))}
+    files.update(write_runs(result, out_dir))
     runs = result.runs
-    runs.to_csv(out_dir / "runs.csv", index=False)
-    runs.to_parquet(out_dir / "runs.parquet", index=False)
-    files["runs_csv"] = str(out_dir / "runs.csv")
-    files["runs_parquet"] = str(out_dir / "runs.parquet")
     angle_target = next((t for t in result.targets if t.name == "repose_angle_deg"), None)
     if angle_target is not None and "repose_angle_deg" in runs:
         initial = int((runs["phase"].isin(["initial", "grid"])).sum())

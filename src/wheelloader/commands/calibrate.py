@@ -141,11 +141,11 @@ def mechanical(
     from ..calibration.material import load_bulk_material
     from ..calibration.mechanical import METHODS, calibrate_mechanical
     from ..errors import InputError
+    from ..shovel.table import check_scale
 
     if method not in METHODS:
         raise InputError(field="--method", value=method, allowed=f"one of {', '.join(METHODS)}")
-    if not 1.0 <= scale <= 20.0:
-        raise InputError(field="--scale", value=scale, allowed="1 to 20")
+    check_scale(scale)
     machine = load_class(machine_class)
     curves = read_curves(measured, machine) if measured else None
     force = None if shovel_force_kn is None else shovel_force_kn * 1e3
