@@ -237,6 +237,13 @@ def test_bad_requests_are_refused_before_any_run(curves, tmp_path) -> None:
         )
     with pytest.raises(InputError, match="class"):
         calibrate_mechanical(material, "6t", shovel_force=1e5, out_dir=tmp_path, simulator=standin)
+    with pytest.raises(InputError, match="--budget"):
+        calibrate_mechanical(
+            material, "5t", shovel_force=1e5, method="factorial", budget=9, out_dir=tmp_path,
+            simulator=standin,
+        )
+    with pytest.raises(InputError, match="--workers"):
+        calibrate_mechanical(material, "5t", shovel_force=1e5, workers=0, out_dir=tmp_path, simulator=standin)
     assert CALLS["n"] == n  # refused before any simulator run
 
 
@@ -282,3 +289,106 @@ def test_cli_measured_file_missing_column_names_file(tmp_path) -> None:
     )
     assert r.exit_code == 2, r.output
     assert "bad.csv" in r.output and "tilt" in r.output
+
+
+def rolling_standin(params: dict) -> dict:
+    """:func:`standin` with a shovel force that also rises with the particle rolling friction."""
+    out = standin(params)
+    out["peak_shovel_force_N"] *= 1.0 + 2.0 * (float(params["rolling_friction"]) - 0.1)
+    return out
+
+
+@pytest.fixture(scope="module")
+def statically_calibrated(tmp_path_factory) -> Path:
+    """The bundled ore calibrated to a 38 deg repose angle on the analytic repose surface."""
+    import calib_standins as standins
+
+    from wheelloader.calibration.calibrate import calibrate
+    from wheelloader.calibration.workflow import write_calibration_outputs
+
+    cfg = load_bulk_material(ORE)
+    result = calibrate(
+        standins.repose_standin,
+        {"repose_angle_deg": 38.0},
+        method="bayes",
+        bounds=cfg.calibration.bounds,
+        budget=10,
+        tolerances={"repose_angle_deg": 1.0},
+        seed=1,
+        progress=False,
+    )
+    out = tmp_path_factory.mktemp("static")
+    return Path(write_calibration_outputs(cfg, result, out)["material"])
+
+
+def test_static_record_keeps_its_runs_bounds_and_tolerances(statically_calibrated) -> None:
+    import calib_standins as standins
+
+    rec = load_bulk_material(statically_calibrated).calibrated
+    assert rec.tolerances == {"repose_angle_deg": 1.0}
+    assert rec.bounds["rolling_friction"] == (0.02, 0.4)
+    assert len(rec.runs) == rec.dem_runs >= 8
+    for run in rec.runs:  # every recorded output is what the simulator gave at that point
+        assert run["repose_angle_deg"] == pytest.approx(standins.repose_standin(run)["repose_angle_deg"])
+
+
+def test_particle_factor_is_held_to_the_joint_repose_consistent_set(statically_calibrated, tmp_path) -> None:
+    """Truth: the analytic repose surface. The marginal range of the rolling friction spans the
+    whole box, but with static friction and restitution fixed only a narrow band of it gives
+    38 deg; the calibration must land in that band and fit the force with the bucket friction."""
+    import calib_standins as standins
+
+    cal = load_bulk_material(statically_calibrated)
+    fixed = {k: cal.factor_values()[k] for k in ("restitution", "static_friction")}
+
+    def repose(mu_r: float) -> float:
+        return standins.repose_standin({**fixed, "rolling_friction": mu_r})["repose_angle_deg"]
+
+    s = calibrate_mechanical(
+        cal,
+        "5t",
+        shovel_force=160e3,
+        method="bayes",
+        budget=16,
+        particle_factors=["rolling_friction"],
+        out_dir=tmp_path,
+        progress=False,
+        simulator=rolling_standin,
+    )
+    p = s["params"]
+    assert s["targets"]["repose_angle_deg"] == pytest.approx(cal.calibrated.targets["repose_angle_deg"])
+    assert abs(repose(p["rolling_friction"]) - 38.0) < 1.5  # tolerance 1 deg + the surrogate's error
+    force = rolling_standin({**p, "window": 0.1})["peak_shovel_force_N"]
+    assert force == pytest.approx(160e3, rel=0.03)
+    # the joint set is a band of the rolling friction, far narrower than its marginal range
+    lo, hi = s["consistent_ranges"]["rolling_friction"]
+    marginal = cal.calibrated.consistent_ranges["rolling_friction"]
+    assert hi - lo < 0.5 * (marginal[1] - marginal[0])
+    assert all(abs(repose(m) - 38.0) < 2.0 for m in (lo, hi))
+
+
+def test_particle_factor_needs_the_static_runs(tmp_path) -> None:
+    cal = load_bulk_material(CALIBRATED)
+    old = cal.model_copy(update={"calibrated": cal.calibrated.model_copy(update={"runs": []})})
+    with pytest.raises(InputError, match="calibrated.runs"):
+        calibrate_mechanical(
+            old, "5t", shovel_force=1e5, particle_factors=["rolling_friction"], out_dir=tmp_path,
+            progress=False, simulator=rolling_standin,
+        )
+
+
+def test_run_settings_stay_out_of_the_job_input(monkeypatch) -> None:
+    from wheelloader.calibration import mechanical
+
+    seen = {}
+    monkeypatch.setattr(mechanical, "shovel_simulation", lambda params: seen.update(params) or {"x": 1.0})
+    runner = mechanical.ShovelRunner("/tmp/piles", 2)
+    assert runner({"machine": "5t"}) == {"x": 1.0}
+    assert seen == {"machine": "5t", "pile_cache": "/tmp/piles", "threads": 2}
+    from wheelloader.bucket import load_class
+    from wheelloader.shovel import default_pile_spec
+
+    material = load_bulk_material(ORE)
+    spec = default_pile_spec(load_class("5t"), material, scale=5.0)
+    job = mechanical._job_input(material, "5t", spec, None, 0.1)
+    assert not {"pile_cache", "threads"} & set(job)

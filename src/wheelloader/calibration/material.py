@@ -233,6 +233,18 @@ class CalibrationRecord(ConfigModel):
     converged: bool
     consistent_ranges: dict[str, tuple[float, float]] = Field(default_factory=dict)
     note: str = ""
+    tolerances: dict[str, float] = Field(
+        default_factory=dict, description="tolerance of each target (the target's unit)"
+    )
+    bounds: dict[str, tuple[float, float]] = Field(
+        default_factory=dict, description="the search box of the calibrated factors"
+    )
+    runs: list[dict[str, float]] = Field(
+        default_factory=list,
+        description="every finished DEM run: the factor values and the simulated targets; a later "
+        "calibration that moves these factors keeps to the set consistent with the targets by a "
+        "surrogate fitted to them",
+    )
 
 
 class BulkMaterial(ConfigModel):

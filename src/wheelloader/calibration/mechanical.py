@@ -27,9 +27,11 @@ pile serves every run (the pile does not depend on the bucket interaction), and 
 keeps its force curves, so the match plot needs no rerun.
 
 Particle-particle factors (``restitution``, ``static_friction``, ``rolling_friction``) may be
-added to the calibrated set; they are searched only inside the ranges the static
-calibration found consistent with the repose angle (the material's ``calibrated`` record),
-and each such run builds its own pile.
+added to the calibrated set. They are searched inside the ranges the static calibration found
+consistent with the repose angle, and held to that set jointly: the static targets join the
+measured ones, evaluated at no DEM cost by a Gaussian process fitted to the static
+calibration's own runs (:class:`StaticConstraint`, from the material's ``calibrated`` record).
+Each such run builds its own pile.
 """
 
 from __future__ import annotations
@@ -48,15 +50,9 @@ from ..results import to_jsonable
 from .material import BUCKET_FIELDS, BulkMaterial, save_bulk_material
 
 __all__ = [
-    "MECHANICAL_BOUNDS",
-    "METHODS",
-    "CURVE_TARGETS",
-    "FORCE_TARGET",
-    "shovel_simulation",
-    "curve_targets",
-    "mechanical_bounds",
-    "calibrate_mechanical",
-]
+    "MECHANICAL_BOUNDS", "METHODS", "CURVE_TARGETS", "FORCE_TARGET", "shovel_simulation", "ShovelRunner",
+    "StaticConstraint", "ConstrainedSimulator", "curve_targets", "mechanical_bounds", "calibrate_mechanical",
+]  # fmt: skip
 
 #: default search box of the particle-bucket factors (steel against ore and rock)
 MECHANICAL_BOUNDS: dict[str, tuple[float, float]] = {
@@ -167,6 +163,61 @@ def curve_targets(curves: Any, window: float = 0.1) -> tuple[dict[str, float], d
     return values, tol
 
 
+class StaticConstraint:
+    """The static calibration's targets (the repose angle [deg], ...) at any particle-particle point.
+
+    A Gaussian process (:class:`~wheelloader.calibration.surrogates.GPSurrogate`, the Bayesian
+    calibrator's surrogate) fitted to the static calibration's own DEM runs, recorded in the
+    material's ``calibrated`` record (``runs``, ``bounds``, ``targets``, ``tolerances``). It
+    costs no DEM run: a mechanical calibration that also moves particle-particle factors adds
+    these targets, so its result and its consistent set stay inside the set consistent with the
+    static measurement jointly, not only inside each factor's marginal range.
+    """
+
+    def __init__(self, material: BulkMaterial, seed: int = 0) -> None:
+        from .surrogates import GPSurrogate
+
+        rec = material.calibrated
+        if rec is None or len(rec.runs) < 3 or not rec.bounds or not rec.tolerances:
+            raise InputError(
+                field="calibrated.runs",
+                value=0 if rec is None else len(rec.runs),
+                allowed="the static calibration's DEM runs (at least 3) with its bounds and tolerances: "
+                "calibrate the material with `wheelloader calibrate bulk` (this version records them)",
+            )
+        self.factors = list(rec.bounds)
+        self.targets = {k: float(v) for k, v in rec.targets.items() if k in rec.tolerances}
+        self.tolerances = {k: float(rec.tolerances[k]) for k in self.targets}
+        current = material.factor_values()
+        self.base = {f: float(current[f]) for f in self.factors}
+        lo = np.array([rec.bounds[f][0] for f in self.factors], dtype=float)
+        hi = np.array([rec.bounds[f][1] for f in self.factors], dtype=float)
+        x = np.array([[run[f] for f in self.factors] for run in rec.runs], dtype=float)
+        self.models = {}
+        for name in self.targets:
+            y = np.array([run[name] for run in rec.runs], dtype=float)
+            self.models[name] = GPSurrogate(lo, hi, seed=seed).fit(x, y)
+
+    def predict(self, params: Mapping[str, float]) -> dict[str, float]:
+        """Each static target's surrogate value at ``params`` (factors not given: the material's)."""
+        point = np.array([[float(params.get(f, self.base[f])) for f in self.factors]])
+        return {name: float(gp.predict(point)[0][0]) for name, gp in self.models.items()}
+
+
+class ConstrainedSimulator:
+    """A sweep simulator whose outputs also carry the :class:`StaticConstraint`'s predictions
+    (picklable: it runs in sweep workers)."""
+
+    def __init__(self, simulator: Callable[[dict], Mapping[str, Any]], constraint: StaticConstraint) -> None:
+        self.simulator = simulator
+        self.constraint = constraint
+
+    def __call__(self, params: dict) -> dict:
+        out = dict(self.simulator(params))
+        out.update(self.constraint.predict(params))
+        return out
+
+
 def mechanical_bounds(
     material: BulkMaterial,
     bounds: Mapping[str, tuple[float, float]] | None = None,
@@ -218,6 +269,19 @@ def _trajectory_params(curves: Any) -> dict[str, Any] | None:
     }
 
 
+class ShovelRunner:
+    """:func:`shovel_simulation` with the run settings that do not change its result - the pile
+    cache folder and the DEM threads - kept out of the job input, so that the sweep store's key
+    (a hash of the input) does not change with them (picklable: it runs in sweep workers)."""
+
+    def __init__(self, pile_cache: str | Path | None = None, threads: int | None = None) -> None:
+        self.pile_cache = None if pile_cache is None else str(pile_cache)
+        self.threads = None if threads is None else int(threads)
+
+    def __call__(self, params: dict) -> dict:
+        return shovel_simulation({**params, "pile_cache": self.pile_cache, "threads": self.threads})
+
+
 def calibrate_mechanical(
     material: BulkMaterial,
     machine_name: str,
@@ -245,40 +309,25 @@ def calibrate_mechanical(
     ``curves`` measured shoveling curves (:class:`~wheelloader.calibration.curves.MeasuredCurves`;
     the DEM runs follow their travel and strokes) or ``shovel_force`` [N] the measured peak
     shovel force (the DEM runs take the standard pass); ``method`` one of :data:`METHODS`;
-    ``budget`` DEM runs (bayes: default 12); ``scale`` the pile's coarse-graining factor;
-    ``truth`` known factor values (a twin experiment: marked on the plots); ``simulator``
-    replaces :func:`shovel_simulation` (same inputs and outputs; no pile is built). Writes under
-    ``out_dir`` the calibrated material YAML (with its ``bucket`` section and
-    ``bucket_calibrated`` record), ``runs.csv``/``.parquet``, ``match.png`` (curves against
-    curves), ``consistent_set.png`` and ``summary.json``; returns the summary (SI units).
+    ``budget`` DEM runs (bayes only: default 12; the factorial and bp take the 3^k runs);
+    ``particle_factors`` particle-particle factors fitted too, inside the static calibration's
+    consistent set (:class:`StaticConstraint`: its targets join the measured ones);
+    ``scale`` the pile's coarse-graining factor; ``truth`` known factor values (a twin
+    experiment: marked on the plots); ``simulator`` replaces :func:`shovel_simulation` (same
+    inputs and outputs; no pile is built). Writes under ``out_dir`` the calibrated material
+    YAML (with its ``bucket`` section and ``bucket_calibrated`` record), ``runs.csv``/
+    ``.parquet``, ``match.png`` (curves against curves), ``consistent_set.png``/``.csv`` and
+    ``summary.json``; returns the summary (SI units).
     """
     from ..bucket import load_class
     from ..shovel import build_pile, default_pile_spec
-    from ..shovel.pile import code_version
     from .calibrate import calibrate
-    from .plots import consistent_set_plot, curve_match_plot
     from .sweeps import ResultStore
-    from .workflow import calibration_record, write_runs
 
-    if method not in METHODS:
-        raise InputError(field="--method", value=method, allowed=f"one of {', '.join(METHODS)}")
-    if (curves is None) == (shovel_force is None):
-        raise InputError(
-            field="--measured/--shovel-force",
-            value="both" if curves is not None else "neither",
-            allowed="measured cylinder curves or a measured peak shovel force, exactly one",
-        )
-    if shovel_force is not None and not (math.isfinite(shovel_force) and 0 < shovel_force < 1e8):
-        raise InputError(field="--shovel-force", value=shovel_force, allowed="a force in (0, 1e8) N")
-    if budget is not None and method == "bayes" and not 2 <= int(budget) <= 64:
-        raise InputError(field="--budget", value=budget, allowed="2 to 64 DEM runs")
+    _check_request(method, curves, shovel_force, budget, workers, scheduler)
     machine = load_class(machine_name)
     box = mechanical_bounds(material, bounds, particle_factors)
-    if curves is not None:
-        targets, tolerances = curve_targets(curves, window)
-    else:
-        targets = {FORCE_TARGET: float(shovel_force)}
-        tolerances = {FORCE_TARGET: FORCE_TOLERANCE * float(shovel_force)}
+    targets, tolerances = _measured_targets(curves, shovel_force, window)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     cache = Path(pile_cache) if pile_cache is not None else out / "pile-cache"
@@ -288,27 +337,17 @@ def calibrate_mechanical(
     if simulator is None and not particle_factors:
         # one pile for every run: build it here, not in racing workers
         pile = build_pile(spec, material, cache_dir=cache, threads=threads, progress=progress)
-    base = material.model_dump(mode="json", exclude={"bucket_calibrated", "description"})
-    fixed: dict[str, Any] = {
-        "material": base,
-        "machine": machine.name,
-        "pile": spec.model_dump(mode="json"),
-        "pile_cache": str(cache),
-        "trajectory": _trajectory_params(curves),
-        "window": float(window),
-        "code": code_version(),
-    }
-    if threads is not None:
-        fixed["threads"] = int(threads)
+    sim = simulator or ShovelRunner(cache, threads)
+    if particle_factors:
+        constraint = StaticConstraint(material, seed=seed)
+        targets.update(constraint.targets)
+        tolerances.update(constraint.tolerances)
+        sim = ConstrainedSimulator(sim, constraint)
+    fixed = _job_input(material, machine.name, spec, curves, window)
+    n_budget = (budget or 12) if method == "bayes" else None  # factorial/bp: the 3^k design
     store = ResultStore(out / "store")
-    levels = 3
-    n_budget = budget
-    if method in ("factorial", "bp"):
-        n_budget = None  # the 3^k factorial
-    elif n_budget is None:
-        n_budget = 12
     result = calibrate(
-        simulator or shovel_simulation,
+        sim,
         targets,
         method=METHODS[method],
         bounds=box,
@@ -320,47 +359,122 @@ def calibrate_mechanical(
         workers=workers,
         scheduler=scheduler,
         progress=progress,
-        levels=levels,
+        levels=3,
         n_initial=min(8, max(2, (n_budget or 12) - 4)),
     )
-    runs = result.runs
-    best_key = _closest_run(runs, result.factors, result.params)
-    arrays = store.load_arrays(best_key) if best_key else {}
-    record = calibration_record(result, method)
-    calibrated = material.with_factors(result.params).model_copy(update={"bucket_calibrated": record})
-    files = {"material": str(save_bulk_material(calibrated, out / f"{material.name}-bucket-calibrated.yaml"))}
-    files.update(write_runs(result, out))
-    match = _match(curves, arrays, result.simulated, targets)
-    if arrays:
-        files["match_plot"] = str(
-            curve_match_plot(
-                out / "match.png",
-                arrays,
-                curves,
-                title=f"{machine.name}, {material.name}: {method} calibration",
-                shovel_force=shovel_force,
-            )
-        )
-    x = runs[result.factors].to_numpy(dtype=float)
-    best = np.array([result.params[f] for f in result.factors])
-    tv = np.array([truth[f] for f in result.factors]) if truth else None
-    files["consistent_set_plot"] = str(
-        consistent_set_plot(
-            result.consistent, result.factors, out / "consistent_set.png", runs=x, best=best, truth=tv
-        )
+    files, match = _write_outputs(
+        out, material, machine.name, method, result, store, curves, shovel_force, truth
     )
-    np.savetxt(
-        out / "consistent_set.csv",
-        result.consistent,
-        delimiter=",",
-        header=",".join(result.factors),
-        comments="",
-    )
-    files["consistent_set_csv"] = str(out / "consistent_set.csv")
     summary = {
         "material": material.name,
         "machine": machine.name,
         "method": method,
+        **_result_summary(result, truth),
+        "match": match,
+        "repeats": int(curves.repeats) if curves is not None else None,
+        "scale": float(scale),
+        "pile_particles": int(pile.particle_count) if pile is not None else None,
+        "wall_s": time.perf_counter() - t0,
+        "files": files,
+    }
+    (out / "summary.json").write_text(json.dumps(to_jsonable(summary), indent=2))
+    files["summary"] = str(out / "summary.json")
+    return summary
+
+
+def _job_input(material: BulkMaterial, machine: str, spec: Any, curves: Any, window: float) -> dict:
+    """What every run of the calibration shares (the sweep store's key covers it and the code)."""
+    from ..shovel.pile import code_version
+
+    return {
+        "material": material.model_dump(mode="json", exclude={"bucket_calibrated", "description"}),
+        "machine": machine,
+        "pile": spec.model_dump(mode="json"),
+        "trajectory": _trajectory_params(curves),
+        "window": float(window),
+        "code": code_version(),
+    }
+
+
+def _check_request(
+    method: str, curves: Any, shovel_force: float | None, budget: int | None, workers: Any, scheduler: Any
+) -> None:
+    """InputError naming the option unless the request can start (cheap: before any pile)."""
+    if method not in METHODS:
+        raise InputError(field="--method", value=method, allowed=f"one of {', '.join(METHODS)}")
+    if (curves is None) == (shovel_force is None):
+        raise InputError(
+            field="--measured/--shovel-force",
+            value="both" if curves is not None else "neither",
+            allowed="measured cylinder curves or a measured peak shovel force, exactly one",
+        )
+    if shovel_force is not None and not (math.isfinite(shovel_force) and 0 < shovel_force < 1e8):
+        raise InputError(field="--shovel-force", value=shovel_force, allowed="a force in (0, 1e8) N")
+    if budget is not None and method != "bayes":
+        raise InputError(
+            field="--budget",
+            value=budget,
+            allowed=f"only with --method bayes ({method} runs the 3^k factorial)",
+        )
+    if budget is not None and not 2 <= int(budget) <= 64:
+        raise InputError(field="--budget", value=budget, allowed="2 to 64 DEM runs")
+    if scheduler is None and workers is not None and int(workers) < 1:
+        raise InputError(field="--workers", value=workers, allowed="1 or more local worker processes")
+
+
+def _measured_targets(
+    curves: Any, shovel_force: float | None, window: float
+) -> tuple[dict[str, float], dict[str, float]]:
+    """Targets and tolerances [N]: the curve features, or the peak shovel force at 3 %."""
+    if curves is not None:
+        return curve_targets(curves, window)
+    return {FORCE_TARGET: float(shovel_force)}, {FORCE_TARGET: FORCE_TOLERANCE * float(shovel_force)}
+
+
+def _write_outputs(
+    out: Path,
+    material: BulkMaterial,
+    machine: str,
+    method: str,
+    result: Any,
+    store: Any,
+    curves: Any,
+    shovel_force: float | None,
+    truth: Mapping[str, float] | None,
+) -> tuple[dict[str, str], dict[str, float]]:
+    """The calibrated YAML, the run table, the match and consistent-set plots and the set as CSV
+    under ``out``; returns the paths and the match errors of the calibrated run."""
+    from .plots import consistent_set_plot, curve_match_plot
+    from .workflow import calibration_record, write_runs
+
+    best_key = _closest_run(result.runs, result.factors, result.params)
+    arrays = store.load_arrays(best_key) if best_key else {}
+    calibrated = material.with_factors(result.params).model_copy(
+        update={"bucket_calibrated": calibration_record(result, method)}
+    )
+    files = {"material": str(save_bulk_material(calibrated, out / f"{material.name}-bucket-calibrated.yaml"))}
+    files.update(write_runs(result, out))
+    if arrays:
+        title = f"{machine}, {material.name}: {method} calibration"
+        plot = curve_match_plot(out / "match.png", arrays, curves, title=title, shovel_force=shovel_force)
+        files["match_plot"] = str(plot)
+    x = result.runs[result.factors].to_numpy(dtype=float)
+    best = np.array([result.params[f] for f in result.factors])
+    tv = np.array([truth[f] for f in result.factors]) if truth else None
+    plot = consistent_set_plot(
+        result.consistent, result.factors, out / "consistent_set.png", runs=x, best=best, truth=tv
+    )
+    files["consistent_set_plot"] = str(plot)
+    header = ",".join(result.factors)
+    np.savetxt(out / "consistent_set.csv", result.consistent, delimiter=",", header=header, comments="")
+    files["consistent_set_csv"] = str(out / "consistent_set.csv")
+    targets = {t.name: t.value for t in result.targets}
+    return files, _match(curves, arrays, result.simulated, targets)
+
+
+def _result_summary(result: Any, truth: Mapping[str, float] | None) -> dict[str, Any]:
+    """The calibration's outcome for ``summary.json`` (SI units)."""
+    return {
         "factors": result.factors,
         "bounds": result.bounds,
         "params": result.params,
@@ -372,18 +486,9 @@ def calibrate_mechanical(
         "consistent_ranges": result.consistent_ranges,
         "consistent_fraction": result.consistent_fraction,
         "contains_truth": result.contains(truth) if truth else None,
-        "match": match,
-        "repeats": int(curves.repeats) if curves is not None else None,
-        "scale": float(scale),
-        "pile_particles": int(pile.particle_count) if pile is not None else None,
         "surrogate_error": result.surrogate_error,
         "note": result.note,
-        "wall_s": time.perf_counter() - t0,
-        "files": files,
     }
-    (out / "summary.json").write_text(json.dumps(to_jsonable(summary), indent=2))
-    files["summary"] = str(out / "summary.json")
-    return summary
 
 
 def _finite(v: Any) -> bool:

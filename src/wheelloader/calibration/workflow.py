@@ -38,7 +38,20 @@ def calibration_record(result: CalibrationResult, method: str | None = None) -> 
         converged=result.converged,
         consistent_ranges={k: v for k, v in result.consistent_ranges.items() if np.all(np.isfinite(v))},
         note=result.note,
+        tolerances={t.name: float(t.tolerance) for t in result.targets},
+        bounds={k: (float(lo), float(hi)) for k, (lo, hi) in result.bounds.items()},
+        runs=_finished_runs(result),
     )
+
+
+def _finished_runs(result: CalibrationResult) -> list[dict[str, float]]:
+    """The runs of ``result`` with finite factor values and outputs: factor and target columns."""
+    cols = [*result.factors, *(t.name for t in result.targets)]
+    runs = result.runs
+    if runs is None or len(runs) == 0 or not all(c in runs for c in cols):
+        return []
+    table = runs[cols].to_numpy(dtype=float)
+    return [dict(zip(cols, map(float, row), strict=True)) for row in table if np.all(np.isfinite(row))]
 
 
 def write_runs(result: CalibrationResult, out_dir: Path) -> dict[str, str]:

@@ -22,7 +22,7 @@ Sweeps run in local processes by default (``--workers``), or on Dask with
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import typer
 
@@ -31,6 +31,11 @@ from ._common import print_json, print_table
 app = typer.Typer(no_args_is_help=True, help="Calibrate a bulk material from site tests.")
 
 _SCHED_HELP = "Dask scheduler address, e.g. tcp://host:8786 (default: local processes)."
+# the sweep and output options the bulk and mechanical calibrations share
+Scheduler = Annotated[str | None, typer.Option("--scheduler", help=_SCHED_HELP)]
+DaskCluster = Annotated[str | None, typer.Option("--dask-cluster", help="'local': a Dask LocalCluster.")]
+Progress = Annotated[bool, typer.Option("--progress/--no-progress", help="Progress bars.")]
+JsonOut = Annotated[bool, typer.Option("--json", help="Print JSON.")]
 
 
 def _scheduler(scheduler: str | None, dask_cluster: str | None):
@@ -68,12 +73,10 @@ def bulk(
         None, "--count", help="Particles per repose test (default: the file's)."
     ),
     workers: int | None = typer.Option(None, "--workers", help="Local worker processes (default: cores)."),
-    scheduler: str | None = typer.Option(None, "--scheduler", help=_SCHED_HELP),
-    dask_cluster: str | None = typer.Option(
-        None, "--dask-cluster", help="'local': start a Dask LocalCluster."
-    ),
-    progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bars."),
-    json_out: bool = typer.Option(False, "--json", help="Print JSON."),
+    scheduler: Scheduler = None,
+    dask_cluster: DaskCluster = None,
+    progress: Progress = True,
+    json_out: JsonOut = False,
 ) -> None:
     """Calibrate restitution, static and rolling friction (and particle density) to measured values."""
     from ..calibration.material import load_bulk_material
@@ -114,7 +117,7 @@ def mechanical(
         None, "--shovel-force-kn", help="Measured peak shovel force (kN) when no curves are given."
     ),
     method: str = typer.Option("bayes", "--method", help="factorial | bp | bayes."),
-    budget: int | None = typer.Option(None, "--budget", help="Most DEM runs (bayes, default 12)."),
+    budget: int | None = typer.Option(None, "--budget", help="Most DEM runs (bayes only, default 12)."),
     particle_factor: list[str] = typer.Option(
         None, "--particle-factor", help="Also fit this particle-particle factor (repose-consistent range)."
     ),
@@ -128,12 +131,10 @@ def mechanical(
     seed: int = typer.Option(0, "--seed", help="Seed of the design."),
     workers: int | None = typer.Option(1, "--workers", help="Local worker processes."),
     threads: int | None = typer.Option(None, "--threads", help="DEM threads per run."),
-    scheduler: str | None = typer.Option(None, "--scheduler", help=_SCHED_HELP),
-    dask_cluster: str | None = typer.Option(
-        None, "--dask-cluster", help="'local': start a Dask LocalCluster."
-    ),
-    progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bars."),
-    json_out: bool = typer.Option(False, "--json", help="Print JSON."),
+    scheduler: Scheduler = None,
+    dask_cluster: DaskCluster = None,
+    progress: Progress = True,
+    json_out: JsonOut = False,
 ) -> None:
     """Fit the particle-bucket interaction to measured cylinder curves or a measured shovel force."""
     from ..bucket import load_class
@@ -169,7 +170,7 @@ def mechanical(
     )
     rows = [(f, summary["params"][f]) for f in summary["factors"]]
     rows += [
-        (f"{k} (target {summary['targets'][k] / 1e3:.1f} kN)", f"{v / 1e3:.1f} kN")
+        (f"{k} (target {_shown(k, summary['targets'][k])})", _shown(k, v))
         for k, v in summary["simulated"].items()
         if k in summary["targets"]
     ]
@@ -307,3 +308,8 @@ def screen(
         [(f, summary["main_effects"][f]) for f in summary["ranking"]],
     )
     typer.echo(summary["conclusion"])
+
+
+def _shown(name: str, value: float) -> str:
+    """A target or output for the console: forces [N] in kN, angles as they are [deg]."""
+    return f"{value:.2f} deg" if name.endswith("_deg") else f"{value / 1e3:.1f} kN"
