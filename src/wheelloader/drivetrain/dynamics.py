@@ -278,6 +278,22 @@ class _PhaseModel:
     _eta_gen = 1.0
 
 
+def phase_frame(model: _PhaseModel, t0: float, t_rel: np.ndarray, ys: np.ndarray) -> pd.DataFrame:
+    """The output rows of one phase: the model's diagnostics at the phase times ``t_rel`` (S,) [s]
+    for the states ``ys`` (n, S), on the run clock (``t0`` [s] + ``t_rel``), with the kinetic
+    energy and the running energy integrals [J]."""
+    rows = [model.evaluate(float(tr), ys[:, j], full=True)[1] for j, tr in enumerate(t_rel)]
+    df = pd.DataFrame(rows)
+    df.insert(0, "time_s", t0 + t_rel)
+    df.insert(1, "phase", model.phase.name)
+    df.insert(2, "position_m", ys[0])
+    df.insert(3, "speed_m_s", ys[1])
+    df["E_kinetic_J"] = 0.5 * model.m * ys[1] ** 2 + 0.5 * (model.c.J[:, None] * ys[2:6] ** 2).sum(axis=0)
+    for j, name in enumerate(ENERGY_TERMS):
+        df[f"E_{name}_J"] = ys[_N_DYN + j]
+    return df
+
+
 def _jac_sparsity(n: int) -> np.ndarray:
     sp = np.zeros((n, n), dtype=bool)
     sp[:, :_N_DYN] = True
@@ -359,20 +375,8 @@ def simulate(vehicle: Vehicle, scenario: Scenario | str, strategy: Strategy | st
         ys = sol.sol(t_rel)
         ys[:, 0] = y
         ys[:, -1] = sol.y[:, -1]
-        rows = []
-        for j, tr in enumerate(t_rel):
-            _, diag = model.evaluate(float(tr), ys[:, j], full=True)
-            rows.append(diag)
-        df = pd.DataFrame(rows)
-        df.insert(0, "time_s", t0 + t_rel)
-        df.insert(1, "phase", phase.name)
-        df.insert(2, "position_m", ys[0])
-        df.insert(3, "speed_m_s", ys[1])
-        m_rot = c.J
-        ke = 0.5 * model.m * ys[1] ** 2 + 0.5 * (m_rot[:, None] * ys[2:6] ** 2).sum(axis=0)
-        df["E_kinetic_J"] = ke
-        for j, name in enumerate(ENERGY_TERMS):
-            df[f"E_{name}_J"] = ys[_N_DYN + j]
+        df = phase_frame(model, t0, t_rel, ys)
+        ke = df["E_kinetic_J"].to_numpy()
         frames.append(df)
         phase_info.append({"name": phase.name, "start_s": t0, "duration_s": t_end,
                            "ke_start_J": float(ke[0]), "ke_end_J": float(ke[-1]),
