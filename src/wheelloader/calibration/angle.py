@@ -374,12 +374,51 @@ def _fixed_base_section(xs, hs, b, bin_width, radii) -> tuple[float, float]:
     return area, fixed_angle
 
 
-def _check_ridge_options(base_half_width: float | None, surface: str) -> None:
-    """InputError unless the fixed base half-width [m] is None or > 0 and ``surface`` is known."""
+def _check_ridge_options(
+    pts: np.ndarray,
+    radii: np.ndarray | float | None,
+    period_y: tuple[float, float],
+    n_segments: int,
+    bin_width: float | None,
+    lower_fraction: float,
+    upper_fraction: float,
+    base_half_width: float | None,
+    surface: str,
+) -> tuple[float, float, float]:
+    """The checked period (y_lo, y_hi) [m] and column width [m] of :func:`measure_ridge_angle`;
+    InputError for a bad segment count, period, width, fixed base half-width or ``surface``."""
+    if int(n_segments) != n_segments or n_segments < 1:
+        raise InputError(field="n_segments", value=n_segments, allowed="an integer >= 1")
+    y_lo, y_hi = (float(v) for v in period_y)
+    if not (math.isfinite(y_lo) and math.isfinite(y_hi) and y_hi > y_lo):
+        raise InputError(field="period_y", value=period_y, allowed="(y_lo, y_hi) with y_hi > y_lo [m]")
+    bin_width = _flank_band_and_bin_width(pts, radii, bin_width, lower_fraction, upper_fraction)
+    if not (bin_width > 0 and math.isfinite(bin_width)):
+        raise InputError(field="bin_width", value=bin_width, allowed="must be > 0 m")
     if base_half_width is not None and not (math.isfinite(base_half_width) and base_half_width > 0):
         raise InputError(field="base_half_width", value=base_half_width, allowed="must be > 0 m")
     if surface not in ("probe", "columns"):
         raise InputError(field="surface", value=surface, allowed="'probe' or 'columns'")
+    period = y_hi - y_lo
+    if period < n_segments * bin_width:
+        raise InputError(field="n_segments", value=n_segments,
+                         allowed=f"at most period / bin_width = {period / bin_width:.3g} segments")
+    return y_lo, y_hi, bin_width
+
+
+def _ridge_flank_fits(xs, hs, seg, n_segments: int, lo_h: float, hi_h: float, min_points: int):
+    """Theil-Sen flank angles [deg] (2, n_segments) (row 0: x < axis, row 1: x > axis; NaN where
+    no fit) of the surface points in the height band [lo_h, hi_h] [m], and how many were used."""
+    angles = np.full((2, n_segments), np.nan)
+    used = 0
+    for s in range(n_segments):
+        for side, on_side in enumerate((xs < 0, xs > 0)):
+            sel = (seg == s) & on_side
+            angle, n_used = _theil_sen_flank(np.abs(xs[sel]), hs[sel], lo_h, hi_h, min_points)
+            if angle is not None:
+                angles[side, s] = angle
+                used += n_used
+    return angles, used
 
 
 def measure_ridge_angle(
@@ -431,19 +470,9 @@ def measure_ridge_angle(
     flank statistics are then NaN and only the fixed-base angle is reported).
     """
     pts = _check_points(points)
-    if int(n_segments) != n_segments or n_segments < 1:
-        raise InputError(field="n_segments", value=n_segments, allowed="an integer >= 1")
-    y_lo, y_hi = (float(v) for v in period_y)
-    if not (math.isfinite(y_lo) and math.isfinite(y_hi) and y_hi > y_lo):
-        raise InputError(field="period_y", value=period_y, allowed="(y_lo, y_hi) with y_hi > y_lo [m]")
-    bin_width = _flank_band_and_bin_width(pts, radii, bin_width, lower_fraction, upper_fraction)
-    if not (bin_width > 0 and math.isfinite(bin_width)):
-        raise InputError(field="bin_width", value=bin_width, allowed="must be > 0 m")
-    _check_ridge_options(base_half_width, surface)
-    period = y_hi - y_lo
-    if period < n_segments * bin_width:
-        raise InputError(field="n_segments", value=n_segments,
-                         allowed=f"at most period / bin_width = {period / bin_width:.3g} segments")
+    y_lo, y_hi, bin_width = _check_ridge_options(
+        pts, radii, period_y, n_segments, bin_width, lower_fraction, upper_fraction, base_half_width, surface
+    )
     axis = float(pts[:, 0].mean()) if axis_x is None else float(axis_x)
     base = float(pts[:, 2].min()) if floor_z is None else float(floor_z)
     xs, hs, seg = _ridge_surface(pts, radii, bin_width, (y_lo, y_hi), int(n_segments), axis, base, surface)
@@ -454,15 +483,7 @@ def measure_ridge_angle(
     toe = bin_width if toe_height is None else float(toe_height)
     lo_h = max(lower_fraction * height, toe)
     hi_h = upper_fraction * height
-    angles = np.full((2, int(n_segments)), np.nan)
-    used = 0
-    for s in range(int(n_segments)):
-        for side, on_side in enumerate((xs < 0, xs > 0)):
-            sel = (seg == s) & on_side
-            angle, n_used = _theil_sen_flank(np.abs(xs[sel]), hs[sel], lo_h, hi_h, min_points)
-            if angle is not None:
-                angles[side, s] = angle
-                used += n_used
+    angles, used = _ridge_flank_fits(xs, hs, seg, int(n_segments), lo_h, hi_h, min_points)
     valid = angles[np.isfinite(angles)]
     if valid.size == 0 and base_half_width is None:
         raise InputError(field="points", value=f"{pts.shape[0]} points",
