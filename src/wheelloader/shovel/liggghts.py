@@ -474,25 +474,14 @@ def _pair(pp: float, pw: float) -> str:
     return f"2 {_g(pp)} {_g(pw)} {_g(pw)} {_g(pw)}"
 
 
-def write_case(case: LiggghtsCase, directory: str | os.PathLike[str]) -> Path:
-    """Write ``data.particles``, ``bucket.stl``, ``in.shovel`` and ``case.json`` into
-    ``directory`` (created if needed) and return the path of ``in.shovel``.
-
-    Positions on periodic axes are wrapped into the box. The mesh is written at its pose at
-    ``motion_times[0]``; the script moves it segment by segment (:func:`motion_segments`),
-    ``linear`` defined before ``rotate`` (see the module docstring), and averages the force
-    [N] and torque [N m] of the particles on the mesh over each sample interval into
-    ``force.txt``. A final ``dump mesh/stl`` writes the mesh at the first and the last step
-    (``mesh_<step>.stl``) so that the end pose can be checked.
-    """
-    d = Path(directory)
-    d.mkdir(parents=True, exist_ok=True)
+def _write_particles(case: LiggghtsCase, path: Path) -> None:
+    """The ``read_data`` file: the box and one granular atom per sphere (type 1, diameter and
+    density), positions on periodic axes wrapped into the box."""
     lo, hi = case.box_lo, case.box_hi
     pos = case.positions.copy()
     for a in range(3):
         if case.periodic[a]:
             pos[:, a] = lo[a] + np.mod(pos[:, a] - lo[a], hi[a] - lo[a])
-    # particles
     rows = [
         "LIGGGHTS data file: bucket-in-pile case written by wheelloader.shovel.liggghts (SI units)",
         "",
@@ -511,12 +500,12 @@ def write_case(case: LiggghtsCase, directory: str | os.PathLike[str]) -> Path:
         f"{i + 1} 1 {_g(diam[i])} {_g(case.density)} {_g(pos[i, 0])} {_g(pos[i, 1])} {_g(pos[i, 2])}"
         for i in range(case.n_particles)
     ]
-    (d / "data.particles").write_text("\n".join(rows) + "\n")
-    # mesh at its first pose
-    r0 = quaternion_to_matrix(case.motion_quaternions[0])
-    world = case.motion_positions[0] + case.mesh_vertices @ r0.T
-    _write_stl(d / "bucket.stl", world[case.mesh_faces])
-    pin0 = case.pin_world(0)
+    path.write_text("\n".join(rows) + "\n")
+
+
+def _script_setup(case: LiggghtsCase, pin0: np.ndarray) -> list[str]:
+    """The input script up to the motion: box, materials, contact law, walls, the bucket's
+    stress fix with its reference point ``pin0`` [m], the force output and the thermo lines."""
     segs = case._segments
     g = float(np.linalg.norm(case.gravity))
     boundary = " ".join("p" if p else "f" for p in case.periodic)
@@ -577,7 +566,14 @@ def write_case(case: LiggghtsCase, directory: str | os.PathLike[str]) -> Path:
         "thermo_modify   lost ignore norm no",
         "",
     ]
-    for k, seg in enumerate(segs):
+    return s
+
+
+def _script_motion(case: LiggghtsCase) -> list[str]:
+    """One ``run`` per motion segment: ``linear`` fixed before ``rotate`` (the module docstring
+    says why), both unfixed after the run."""
+    s: list[str] = []
+    for k, seg in enumerate(case._segments):
         t_a = float(case.motion_times[0]) + seg.start_step * case.dt
         v, o, ax = seg.velocity, seg.origin, seg.axis
         s.append(f"# segment {k}: t = {_g(t_a)} .. {_g(t_a + seg.duration)} s, turn {_g(seg.angle)} rad")
@@ -591,14 +587,37 @@ def write_case(case: LiggghtsCase, directory: str | os.PathLike[str]) -> Path:
         if seg.rotates:
             s.append("unfix mv_rot")
         s.append("unfix mv_lin")
-    (d / "in.shovel").write_text("\n".join(s) + "\n")
+    return s
+
+
+def write_case(case: LiggghtsCase, directory: str | os.PathLike[str]) -> Path:
+    """Write ``data.particles``, ``bucket.stl``, ``in.shovel`` and ``case.json`` into
+    ``directory`` (created if needed) and return the path of ``in.shovel``.
+
+    Positions on periodic axes are wrapped into the box. The mesh is written at its pose at
+    ``motion_times[0]``; the script moves it segment by segment (:func:`motion_segments`),
+    ``linear`` defined before ``rotate`` (see the module docstring), and averages the force
+    [N] and torque [N m] of the particles on the mesh over each sample interval into
+    ``force.txt``. A final ``dump mesh/stl`` writes the mesh at the first and the last step
+    (``mesh_<step>.stl``) so that the end pose can be checked.
+    """
+    d = Path(directory)
+    d.mkdir(parents=True, exist_ok=True)
+    _write_particles(case, d / "data.particles")
+    # mesh at its first pose
+    r0 = quaternion_to_matrix(case.motion_quaternions[0])
+    world = case.motion_positions[0] + case.mesh_vertices @ r0.T
+    _write_stl(d / "bucket.stl", world[case.mesh_faces])
+    pin0 = case.pin_world(0)
+    script = _script_setup(case, pin0) + _script_motion(case)
+    (d / "in.shovel").write_text("\n".join(script) + "\n")
     meta = {
         "t0_s": float(case.motion_times[0]),
         "dt_s": case.dt,
-        "sample_every_steps": n_out,
-        "total_steps": total,
+        "sample_every_steps": case.sample_every,
+        "total_steps": case.total_steps,
         "n_particles": case.n_particles,
-        "segments": len(segs),
+        "segments": len(case._segments),
         "reference_point_world_t0_m": pin0.tolist(),
     }
     (d / "case.json").write_text(json.dumps(meta, indent=1) + "\n")

@@ -449,89 +449,54 @@ def build_pile(
     crest_x = spec.height / tan
     back_x = crest_x + spec.depth_behind_crest
     half = 0.5 * spec.width
-    objs = coarse.dem_objects()
-    template = objs["template"]
+    template = coarse.dem_objects()["template"]
     r = coarse.particle.sphere_radius_m
     length = (_template_extent(template) if template is not None else 2.0 * r) * coarse.particle.scale_high
     _check_spec(spec, material, length)
     # container: level fill from the toe to the back wall, cut to the bank's shape afterwards
     fill_height = spec.height * 1.08 + length
-    solid = _FILL_SOLID_FRACTION * (back_x - toe_x) * spec.width * fill_height
     unit_volume = template.volume if template is not None else 4.0 / 3.0 * math.pi * r**3
     mean_vol = unit_volume * _mean_cube(coarse)
-    count = int(round(solid / mean_vol))
-    if count > spec.max_particles:
-        raise InputError(
-            field="pile",
-            value=f"{count} particles",
-            allowed=f"at most max_particles = {spec.max_particles}: raise pile.scale "
-            f"(now {spec.scale:g}) or shrink the pile",
-        )
-    lo = np.array([toe_x - 0.5, -half, -0.05])
-    hi = np.array([back_x + 0.5, half, 3.2 * fill_height + 0.5])
-    sim, objs = _new_simulation(spec, coarse, lo, hi, threads)
-    add_pile_walls(sim, spec, objs, back_x)
-    region_lo = (toe_x + 0.5 * length, -half + (0 if spec.periodic else 0.5 * length), 0.5 * length)
-    region_hi = (back_x - 0.5 * length, half - (0 if spec.periodic else 0.5 * length), 3.0 * fill_height)
-    # the toe side needs a temporary wall while the box fills
-    sim.add_plane((toe_x, 0.0, 0.0), (1.0, 0.0, 0.0), objs["wall_material"], name="front_wall")
-    # fill in rounds: a random loose packing holds ~20 % solid, so the container is filled,
-    # settled briefly and topped up until the count is in
+    count = _fill_count(spec, _FILL_SOLID_FRACTION * (back_x - toe_x) * spec.width * fill_height, mean_vol)
+    box = (np.array([toe_x - 0.5, -half, -0.05]), np.array([back_x + 0.5, half, 3.2 * fill_height + 0.5]))
+    side = 0 if spec.periodic else 0.5 * length
+    region = (
+        (toe_x + 0.5 * length, -half + side, 0.5 * length),
+        (back_x - 0.5 * length, half - side, 3.0 * fill_height),
+    )
     m_mean = float(coarse.material.density_kg_m3) * mean_vol
-    placed = 0
-    for _round in range(6):
-        placed += _fill_round(
-            sim, coarse, objs, template, count - placed, region_lo, region_hi, spec.seed + _round
-        )
-        if placed >= count:
-            break
-        sim.settle(0.5, ke_threshold_per_particle=spec.ke_threshold * m_mean, check_interval=0.05)
-    st1 = sim.settle(
-        spec.max_settle_time,
-        ke_threshold_per_particle=spec.ke_threshold * m_mean,
-        check_interval=0.05,
-        progress=progress,
+    settle = dict(ke_threshold_per_particle=spec.ke_threshold * m_mean, check_interval=0.05)
+    sim, st1 = _filled_container(
+        spec, coarse, template, count, box, region, toe_x, back_x, settle, threads, progress
     )
     settled_top = _measure(sim, spec, toe_x, back_x, length)["height"]
-    # cut: keep what lies below the bank line (face from the toe, level top at the height)
-    pos = sim.particles.positions
-    keep = pos[:, 2] <= np.minimum((pos[:, 0] - toe_x) * tan, spec.height)
     notes = [note] if note else []
     if settled_top < spec.height:
         notes.append(
             f"the settled fill stood at {settled_top:.3g} m, below the requested height "
             f"{spec.height:g} m: the pile is lower"
         )
-    sim2, objs2 = _new_simulation(spec, coarse, lo, hi, threads)
+    # cut: keep what lies below the bank line (face from the toe, level top at the height)
+    pos = sim.particles.positions
+    keep = np.nonzero(pos[:, 2] <= np.minimum((pos[:, 0] - toe_x) * tan, spec.height))[0]
+    sim2, objs2 = _new_simulation(spec, coarse, box[0], box[1], threads)
     add_pile_walls(sim2, spec, objs2, back_x)
-    ids = np.nonzero(keep)[0]
-    _copy_particles(sim, sim2, ids, template, objs2["material"])
-    st2 = sim2.settle(
-        spec.max_settle_time,
-        ke_threshold_per_particle=spec.ke_threshold * m_mean,
-        check_interval=0.05,
-        progress=progress,
-    )
+    _copy_particles(sim, sim2, keep, template, objs2["material"])
+    st2 = sim2.settle(spec.max_settle_time, **settle, progress=progress)
     meas = _measure(sim2, spec, toe_x, back_x, length)
     if not (st1.settled and st2.settled):
         notes.append("the pile did not reach the kinetic-energy threshold within max_settle_time")
     # trim the runout: particles that rolled out in front of the toe would lie under the
     # bucket's floor at its start (they are on the ground; nothing rests on them)
-    pos2 = sim2.particles.positions
-    front = pos2[:, 0] >= toe_x
+    front = sim2.particles.positions[:, 0] >= toe_x
     if not np.all(front):
         notes.append(
             f"{int(np.count_nonzero(~front))} particles that ran out in front of the toe were removed"
         )
-    n_sph = sim2.spheres.radii.shape[0] // max(len(sim2.particles), 1)
     pile = Pile(
         spec=spec,
         material=material,
         key=key,
-        positions=pos2[front],
-        orientations=sim2.particles.orientations[front],
-        scales=_scales(sim2)[front],
-        masses=sim2.particles.masses[front],
         toe_x=toe_x,
         crest_x=crest_x,
         back_x=back_x,
@@ -539,17 +504,74 @@ def build_pile(
         bulk_density=meas["bulk_density"],
         face_angle_deg=meas["face_angle_deg"],
         target_face_angle_deg=target_angle,
-        particle_count=int(np.count_nonzero(front)),
-        sphere_count=int(np.count_nonzero(front)) * int(n_sph),
         particle_length=length,
-        sphere_radius_min=float(sim2.spheres.radii.min()),
         settle_time=st1.time + st2.time,
         wall_time=time.perf_counter() - t0,
         notes=tuple(notes),
+        **_particles_kept(sim2, front),
     )
     if cache is not None:
         pile.save(cache)
     return pile
+
+
+def _fill_count(spec: PileSpec, solid_volume: float, mean_volume: float) -> int:
+    """Particles of mean volume ``mean_volume`` [m^3] in ``solid_volume`` [m^3]; InputError
+    above ``spec.max_particles``."""
+    count = int(round(solid_volume / mean_volume))
+    if count > spec.max_particles:
+        raise InputError(
+            field="pile",
+            value=f"{count} particles",
+            allowed=f"at most max_particles = {spec.max_particles}: raise pile.scale "
+            f"(now {spec.scale:g}) or shrink the pile",
+        )
+    return count
+
+
+def _filled_container(
+    spec: PileSpec,
+    coarse: Any,
+    template: Any,
+    count: int,
+    box: tuple[np.ndarray, np.ndarray],
+    region: tuple[tuple, tuple],
+    toe_x: float,
+    back_x: float,
+    settle: dict[str, float],
+    threads: int | None,
+    progress: bool,
+) -> tuple[Any, Any]:
+    """The container (ground, back wall, a temporary front wall at ``toe_x`` [m]) filled with
+    ``count`` particles in the ``region`` box and settled: the simulation and its settle status."""
+    sim, objs = _new_simulation(spec, coarse, box[0], box[1], threads)
+    add_pile_walls(sim, spec, objs, back_x)
+    # the toe side needs a temporary wall while the box fills
+    sim.add_plane((toe_x, 0.0, 0.0), (1.0, 0.0, 0.0), objs["wall_material"], name="front_wall")
+    # fill in rounds: a random loose packing holds ~20 % solid, so the container is filled,
+    # settled briefly and topped up until the count is in
+    placed = 0
+    for _round in range(6):
+        placed += _fill_round(sim, coarse, objs, template, count - placed, *region, spec.seed + _round)
+        if placed >= count:
+            break
+        sim.settle(0.5, **settle)
+    return sim, sim.settle(spec.max_settle_time, **settle, progress=progress)
+
+
+def _particles_kept(sim: Any, keep: np.ndarray) -> dict[str, Any]:
+    """The :class:`Pile` fields of the particles ``keep`` (a mask) of the settled ``sim``."""
+    n_sph = sim.spheres.radii.shape[0] // max(len(sim.particles), 1)
+    n = int(np.count_nonzero(keep))
+    return dict(
+        positions=sim.particles.positions[keep],
+        orientations=sim.particles.orientations[keep],
+        scales=_scales(sim)[keep],
+        masses=sim.particles.masses[keep],
+        particle_count=n,
+        sphere_count=n * int(n_sph),
+        sphere_radius_min=float(sim.spheres.radii.min()),
+    )
 
 
 def _fill_round(

@@ -569,31 +569,19 @@ def assemble(
     steps, wall_time_s, removed, trapped_max."""
     from ..bucket import cylinder_history
 
-    path, bucket, B = case.path, machine.bucket, machine.bucket_width
-    slice_mode = case.slice_mode
+    path = case.path
     keep = time_s >= 0.0
     t, F, M = time_s[keep], force[keep], torque[keep]
     if t.size < 2:
         raise InputError(
             field="trajectory", value=f"{t.size} force samples", allowed="a pass of at least 2 samples"
         )
-    at = trajectory.at(t)
-    angle = np.interp(t, path.time, path.bucket_angle)
-    insertion = np.interp(t, path.time, path.insertion)
-    factor = B / pile.width if slice_mode else 1.0
-    F_full, M_full = F * factor, M * factor
-    side = np.zeros(len(t))
-    notes = list(pile.notes)
-    if slice_mode:
-        notes.append(SLICE_NOTE)
-        sf, sm = _side_plates(machine, pile, path, t)
-        F_full[:, 0] += sf[:, 0]
-        F_full[:, 2] += sf[:, 1]
-        M_full[:, 1] -= sm  # planar counter-clockwise moment m is -M_y
-        side = -sf[:, 0]
+    factor = machine.bucket_width / pile.width if case.slice_mode else 1.0
+    F_full, M_full, side = _full_width_wrench(machine, pile, path, t, F * factor, M * factor, case.slice_mode)
     n_win = max(1, int(round(window / max(float(np.median(np.diff(t))), 1e-12))))
     Fs = np.column_stack([smooth(F_full[:, k], n_win) for k in range(3)])
     Ms = np.column_stack([smooth(M_full[:, k], n_win) for k in range(3)])
+    at = trajectory.at(t)
     cyl = cylinder_history(machine, t, at["lift_stroke"], at["tilt_stroke"], Fs, Ms)
     has_payload = payload_time.size > 0
     pay = np.interp(t, payload_time, payload * factor) if has_payload else np.full(len(t), np.nan)
@@ -602,8 +590,8 @@ def assemble(
         "travel_m": at["travel"],
         "lift_stroke_m": at["lift_stroke"],
         "tilt_stroke_m": at["tilt_stroke"],
-        "insertion_depth_m": insertion,
-        "bucket_angle_rad": angle,
+        "insertion_depth_m": np.interp(t, path.time, path.insertion),
+        "bucket_angle_rad": np.interp(t, path.time, path.bucket_angle),
         "fx_N": F_full[:, 0],
         "fy_N": F_full[:, 1],
         "fz_N": F_full[:, 2],
@@ -621,24 +609,71 @@ def assemble(
         "lift_pressure_Pa": cyl["lift_pressure_Pa"],
         "tilt_pressure_Pa": cyl["tilt_pressure_Pa"],
     }
+    final_payload = float(np.mean(payload[-3:]) * factor) if has_payload else float("nan")
+    bucket = machine.bucket
+    end_angle = float(path.bucket_angle[-1])
+    outline_world = to_world_xz(plate_section(bucket), path.position[-1, 0], path.position[-1, 2], end_angle)
+    return ShovelResult(
+        summary=_summary(machine, pile, case, trajectory, series, final_payload, run, window),
+        series=series,
+        pile=pile,
+        path=path,
+        trajectory=trajectory,
+        final_positions=final_positions,
+        final_radii=final_radii,
+        bucket_outline=outline_world,
+    )
+
+
+def _full_width_wrench(
+    machine: Any, pile: Pile, path: BucketPath, t: np.ndarray, F: np.ndarray, M: np.ndarray, slice_mode: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Force (k,3) [N] and torque (k,3) [N m] already scaled to the bucket width, with the
+    side plates' share added in slice mode (:func:`_side_plates`; changed in place), and
+    the side plates' shovel force (k,) [N] (zero in full-width mode)."""
+    side = np.zeros(len(t))
+    if slice_mode:
+        sf, sm = _side_plates(machine, pile, path, t)
+        F[:, 0] += sf[:, 0]
+        F[:, 2] += sf[:, 1]
+        M[:, 1] -= sm  # planar counter-clockwise moment m is -M_y
+        side = -sf[:, 0]
+    return F, M, side
+
+
+def _summary(
+    machine: Any,
+    pile: Pile,
+    case: ShovelCase,
+    trajectory: Trajectory,
+    series: dict[str, np.ndarray],
+    final_payload: float,
+    run: dict[str, Any],
+    window: float,
+) -> ShovelSummary:
+    """The figures of a pass from its ``series`` (:data:`SERIES_COLUMNS`), the payload at the
+    end [kg] and the engine's counts ``run`` (see :func:`assemble`)."""
+    t, insertion = series["time_s"], series["insertion_depth_m"]
     fpk, ipk = peak(series["shovel_force_N"])
     _, ilift = peak(np.abs(series["lift_force_N"]))
     _, itilt = peak(np.abs(series["tilt_force_N"]))
     lag = min(abs(t[ilift] - t[ipk]), abs(t[itilt] - t[ipk]))
-    final_payload = float(np.mean(payload[-3:]) * factor) if has_payload else float("nan")
-    heaped = bucket.capacity.heaped_m3
+    heaped = machine.bucket.capacity.heaped_m3
+    notes = list(pile.notes)
+    if case.slice_mode:
+        notes.append(SLICE_NOTE)
     if run.get("trapped_max"):
         notes.append(
             f"up to {run['trapped_max']} spheres were caught under the bucket floor (cutting edge "
             f"{case.edge_height:.3g} m above ground)"
         )
     wall_time = float(run["wall_time_s"])
-    summary = ShovelSummary(
+    return ShovelSummary(
         machine=machine.name,
-        mode="slice" if slice_mode else "full",
+        mode="slice" if case.slice_mode else "full",
         scale=pile.spec.scale,
         slice_width_m=pile.spec.slice_width,
-        bucket_width_m=B,
+        bucket_width_m=machine.bucket_width,
         peak_shovel_force_N=fpk,
         peak_time_s=float(t[ipk]),
         peak_insertion_depth_m=float(insertion[ipk]),
@@ -650,10 +685,10 @@ def assemble(
         if math.isfinite(pile.bulk_density)
         else math.nan,
         heaped_capacity_m3=heaped,
-        peak_lift_force_N=float(np.max(np.abs(cyl["lift_force_N"]))),
-        peak_tilt_force_N=float(np.max(np.abs(cyl["tilt_force_N"]))),
-        peak_lift_pressure_Pa=float(np.max(np.abs(cyl["lift_pressure_Pa"]))),
-        peak_tilt_pressure_Pa=float(np.max(np.abs(cyl["tilt_pressure_Pa"]))),
+        peak_lift_force_N=float(np.max(np.abs(series["lift_force_N"]))),
+        peak_tilt_force_N=float(np.max(np.abs(series["tilt_force_N"]))),
+        peak_lift_pressure_Pa=float(np.max(np.abs(series["lift_pressure_Pa"]))),
+        peak_tilt_pressure_Pa=float(np.max(np.abs(series["tilt_pressure_Pa"]))),
         peak_lift_time_s=float(t[ilift]),
         peak_tilt_time_s=float(t[itilt]),
         cylinder_peak_lag_s=float(lag),
@@ -670,18 +705,6 @@ def assemble(
         pile_from_cache=pile.from_cache,
         pile_wall_time_s=pile.wall_time,
         notes=tuple(notes),
-    )
-    end_angle = float(path.bucket_angle[-1])
-    outline_world = to_world_xz(plate_section(bucket), path.position[-1, 0], path.position[-1, 2], end_angle)
-    return ShovelResult(
-        summary=summary,
-        series=series,
-        pile=pile,
-        path=path,
-        trajectory=trajectory,
-        final_positions=final_positions,
-        final_radii=final_radii,
-        bucket_outline=outline_world,
     )
 
 

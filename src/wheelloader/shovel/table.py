@@ -215,6 +215,56 @@ def _analytic(machine: Any, material: Any, res: Mapping[str, Any], depth: float,
     return b.shovel_force_N, dict(b.shares)
 
 
+def _relative_error(v: float, ref: float) -> float:
+    """``v / ref - 1``, NaN where either is NaN or ``ref`` is 0."""
+    return v / ref - 1.0 if math.isfinite(v) and math.isfinite(ref) and ref != 0 else math.nan
+
+
+def _table_row(
+    name: str,
+    material: Any,
+    rec: Mapping[str, Any],
+    res: Mapping[str, Any],
+    models: tuple[Any, Any],
+    measured_force: float,
+    friction_angle_deg: float | None,
+) -> TableRow:
+    """The row of class ``name`` from its sweep record ``rec`` and results ``res`` (empty when
+    the run failed), the (paper, refitted) empirical ``models`` and the measured force [N]."""
+    from ..bucket import load_class
+    from ..calibration.mechanical import FORCE_TARGET
+
+    machine = load_class(name)
+    B, L1 = machine.bucket_width, machine.bucket_depth
+    depth = PAPER_K_DEPTH * L1
+    dem = _num(res, FORCE_TARGET)
+    emp, emp_re = (m.predict(B, L1) for m in models)
+    ana, shares = (
+        _analytic(machine, material, res, depth, friction_angle_deg) if math.isfinite(dem) else (math.nan, {})
+    )
+    return TableRow(
+        machine=name,
+        bucket_width_m=B,
+        bucket_depth_m=L1,
+        insertion_depth_m=depth,
+        dem_force_N=dem,
+        dem_peak_insertion_m=_num(res, "peak_insertion_depth_m"),
+        empirical_paper_K_N=emp,
+        empirical_refit_N=emp_re,
+        analytic_N=ana,
+        measured_N=measured_force,
+        dem_error=_relative_error(dem, measured_force),
+        empirical_paper_K_error=_relative_error(emp, measured_force),
+        empirical_refit_error=_relative_error(emp_re, measured_force),
+        analytic_vs_dem=_relative_error(ana, dem),
+        payload_kg=_num(res, "payload_kg"),
+        fill_factor=_num(res, "fill_factor"),
+        particles=int(res.get("particles", 0) or 0),
+        wall_time_s=float(rec.get("runtime_s", math.nan)) if rec else math.nan,
+        analytic_shares=shares,
+    )
+
+
 def class_table(
     material: Any,
     classes: Sequence[str] | None = None,
@@ -237,8 +287,7 @@ def class_table(
     internal friction angle of the analytic model (default: the model's from the material);
     ``simulator`` replaces :func:`~wheelloader.calibration.mechanical.shovel_simulation`.
     """
-    from ..bucket import load_class
-    from ..calibration.mechanical import FORCE_TARGET, shovel_simulation
+    from ..calibration.mechanical import shovel_simulation
     from ..calibration.sweeps import ResultStore, run_sweep
     from ..empirical.model import EmpiricalModel, calibrate
 
@@ -274,48 +323,12 @@ def class_table(
     rows = []
     failed: dict[str, str] = {}
     for name, job in zip(names, jobs, strict=True):
-        machine = load_class(name)
         rec = st.get(job.key) or {}
         res = rec.get("results", {}) if rec.get("status") == "ok" else {}
         if not res:
             failed[name] = rec.get("error", "not run")
-        B, L1 = machine.bucket_width, machine.bucket_depth
-        depth = PAPER_K_DEPTH * L1
-        dem = _num(res, FORCE_TARGET)
-        emp, emp_re = paper.predict(B, L1), refit.predict(B, L1)
-        ana, shares = (
-            _analytic(machine, material, res, depth, friction_angle_deg)
-            if math.isfinite(dem)
-            else (math.nan, {})
-        )
-        meas = by_loader[name].shovel_force if name in by_loader else math.nan
-
-        def err(v: float, ref: float) -> float:
-            return v / ref - 1.0 if math.isfinite(v) and math.isfinite(ref) and ref != 0 else math.nan
-
-        rows.append(
-            TableRow(
-                machine=name,
-                bucket_width_m=B,
-                bucket_depth_m=L1,
-                insertion_depth_m=depth,
-                dem_force_N=dem,
-                dem_peak_insertion_m=_num(res, "peak_insertion_depth_m"),
-                empirical_paper_K_N=emp,
-                empirical_refit_N=emp_re,
-                analytic_N=ana,
-                measured_N=meas,
-                dem_error=err(dem, meas),
-                empirical_paper_K_error=err(emp, meas),
-                empirical_refit_error=err(emp_re, meas),
-                analytic_vs_dem=err(ana, dem),
-                payload_kg=_num(res, "payload_kg"),
-                fill_factor=_num(res, "fill_factor"),
-                particles=int(res.get("particles", 0) or 0),
-                wall_time_s=float(rec.get("runtime_s", math.nan)) if rec else math.nan,
-                analytic_shares=shares,
-            )
-        )
+        measured_force = by_loader[name].shovel_force if name in by_loader else math.nan
+        rows.append(_table_row(name, material, rec, res, (paper, refit), measured_force, friction_angle_deg))
     if failed:
         notes.append("failed classes: " + "; ".join(f"{k}: {v}" for k, v in failed.items()))
     return ClassTable(
