@@ -214,6 +214,35 @@ def evaluate_motion(t, knots, pos_coef, rot_coef, seg_quat, knot_quat, out):
     out[12] = bz + qw * tz + (qx * ty - qy * tx)
 
 
+def _spline_tables(
+    t: np.ndarray, x: np.ndarray, q: np.ndarray
+) -> tuple[tuple[CubicSpline | None, Any, RotationSpline | None], MotionTables]:
+    """The (position, velocity, rotation) splines through the samples ``t`` [s], ``x`` [m],
+    ``q`` (w-x-y-z, normalised) and the same splines as plain coefficient arrays for the
+    compiled evaluator; one sample: no splines, a constant pose over a unit knot interval."""
+    if t.size >= 2:
+        position = CubicSpline(t, x, axis=0, bc_type="not-a-knot")
+        rotation = RotationSpline(t, _rotation_from_wxyz(q))
+        tables = MotionTables(
+            knots=t.copy(),
+            pos_coef=np.ascontiguousarray(position.c, dtype=np.float64),
+            rot_coef=np.ascontiguousarray(rotation.interpolator.c, dtype=np.float64),
+            seg_quat=np.ascontiguousarray(_wxyz_from_rotation(rotation.rotations[:-1])),
+            knot_quat=q.copy(),
+        )
+        return (position, position.derivative(1), rotation), tables
+    pos_coef = np.zeros((4, 1, 3))
+    pos_coef[3, 0] = x[0]
+    tables = MotionTables(
+        knots=np.array([t[0], t[0] + 1.0]),
+        pos_coef=pos_coef,
+        rot_coef=np.zeros((4, 1, 3)),
+        seg_quat=q[:1].copy(),
+        knot_quat=np.repeat(q[:1], 2, axis=0),
+    )
+    return (None, None, None), tables
+
+
 class PrescribedMotion:
     """Rigid-body pose and velocity as a function of time (see the module docstring).
 
@@ -254,38 +283,26 @@ class PrescribedMotion:
                 field="quaternions", value=q.shape, allowed=f"must have shape ({t.size}, 4) (w, x, y, z)"
             )
         q = normalize_quaternions(q)
-        self._times = t.copy()
-        self._positions = x.copy()
-        self._quaternions = q.copy()
-        self._func: PoseFunction | None = None
-        self._velocity_func: VelocityFunction | None = None
-        self._fd_step = 0.0
-        if t.size >= 2:
-            self._position_spline: CubicSpline | None = CubicSpline(t, x, axis=0, bc_type="not-a-knot")
-            self._velocity_spline: Any = self._position_spline.derivative(1)
-            self._rotation_spline: RotationSpline | None = RotationSpline(t, _rotation_from_wxyz(q))
-            # the same splines as plain coefficient arrays, for the compiled evaluator
-            self._tables: MotionTables | None = MotionTables(
-                knots=self._times.copy(),
-                pos_coef=np.ascontiguousarray(self._position_spline.c, dtype=np.float64),
-                rot_coef=np.ascontiguousarray(self._rotation_spline.interpolator.c, dtype=np.float64),
-                seg_quat=np.ascontiguousarray(_wxyz_from_rotation(self._rotation_spline.rotations[:-1])),
-                knot_quat=self._quaternions.copy(),
-            )
-        else:
-            self._position_spline = None
-            self._velocity_spline = None
-            self._rotation_spline = None
-            pos_coef = np.zeros((4, 1, 3))
-            pos_coef[3, 0] = x[0]
-            self._tables = MotionTables(
-                knots=np.array([t[0], t[0] + 1.0]),
-                pos_coef=pos_coef,
-                rot_coef=np.zeros((4, 1, 3)),
-                seg_quat=q[:1].copy(),
-                knot_quat=np.repeat(q[:1], 2, axis=0),
-            )
-        self._scratch = np.empty(13)
+        self._set_state(t.copy(), x.copy(), q.copy(), *_spline_tables(t, x, q))
+
+    def _set_state(
+        self,
+        times: np.ndarray,
+        positions: np.ndarray,
+        quaternions: np.ndarray,
+        splines: tuple[CubicSpline | None, Any, RotationSpline | None] = (None, None, None),
+        tables: MotionTables | None = None,
+        func: PoseFunction | None = None,
+        velocity_func: VelocityFunction | None = None,
+        fd_step: float = 0.0,
+    ) -> None:
+        """Every attribute of a motion: the table (empty for a callable) with its position,
+        velocity and rotation splines and their compiled ``tables``, or the callable."""
+        self._times, self._positions, self._quaternions = times, positions, quaternions
+        self._position_spline, self._velocity_spline, self._rotation_spline = splines
+        self._tables = tables
+        self._func, self._velocity_func, self._fd_step = func, velocity_func, fd_step
+        self._scratch = np.empty(13)  # the compiled evaluator's output row
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -312,17 +329,9 @@ class PrescribedMotion:
         if not np.isfinite(h) or h <= 0.0:
             raise InputError(field="fd_step", value=fd_step, allowed="must be finite and > 0 s")
         obj = cls.__new__(cls)
-        obj._times = np.empty(0)
-        obj._positions = np.empty((0, 3))
-        obj._quaternions = np.empty((0, 4))
-        obj._func = func
-        obj._velocity_func = velocity_func
-        obj._fd_step = h
-        obj._position_spline = None
-        obj._velocity_spline = None
-        obj._rotation_spline = None
-        obj._tables = None
-        obj._scratch = np.empty(13)
+        obj._set_state(
+            np.empty(0), np.empty((0, 3)), np.empty((0, 4)), func=func, velocity_func=velocity_func, fd_step=h
+        )
         return obj
 
     def tabulate(self, t_start: float, t_end: float, samples: int) -> PrescribedMotion:
