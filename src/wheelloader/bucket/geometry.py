@@ -43,6 +43,33 @@ def _validated_before(info: ValidationInfo, *names: str) -> dict | None:
     return info.data if all(k in info.data for k in names) else None
 
 
+def _heel_fits(radius: float, d: dict) -> None:
+    """ValueError unless the heel fillet of ``radius`` [m] fits the floor and the back wall."""
+    lean = math.radians(d["back_wall_angle_deg"])
+    tangent = radius / math.tan(0.5 * (math.pi / 2 + lean))
+    if tangent >= min(d["floor_length"], d["back_wall_height"] / math.cos(lean)):
+        raise ValueError("does not fit the floor and back wall (tangent length "
+                         f"{tangent:.4g} m >= floor or wall length)")
+
+
+def _wall_in_front_of_pin(x: float, d: dict) -> None:
+    """ValueError unless the hinge pin ``x`` [m] behind the corner lies behind the back wall."""
+    lean = math.radians(d["back_wall_angle_deg"])
+    need = d["hinge_above_floor"] * math.tan(lean) + d["plate_thickness"]
+    if x <= need:
+        raise ValueError(f"puts the back wall behind the pin; needs > {need:.4g} m")
+
+
+#: Cross-field checks of :class:`BucketDesign`: field -> (check, the earlier fields it reads).
+_CROSS_FIELD_CHECKS = {
+    "heel_radius": (_heel_fits, ("floor_length", "back_wall_height", "back_wall_angle_deg")),
+    "hinge_behind_corner": (
+        _wall_in_front_of_pin,
+        ("back_wall_angle_deg", "hinge_above_floor", "plate_thickness"),
+    ),
+}
+
+
 class BucketDesign(ConfigModel):
     """Dimensions of a parametric loader bucket (SI; angles in degrees)."""
 
@@ -70,30 +97,14 @@ class BucketDesign(ConfigModel):
 
     # cross-field checks as field validators (earlier fields in ``info.data``): an error names
     # the field and its value, not the whole bucket
-    @field_validator("heel_radius")
+    @field_validator(*_CROSS_FIELD_CHECKS)
     @classmethod
-    def _heel_fits(cls, radius: float, info: ValidationInfo) -> float:
-        d = _validated_before(info, "floor_length", "back_wall_height", "back_wall_angle_deg")
-        if d is None:
-            return radius
-        lean = math.radians(d["back_wall_angle_deg"])
-        tangent = radius / math.tan(0.5 * (math.pi / 2 + lean))
-        if tangent >= min(d["floor_length"], d["back_wall_height"] / math.cos(lean)):
-            raise ValueError("does not fit the floor and back wall (tangent length "
-                             f"{tangent:.4g} m >= floor or wall length)")
-        return radius
-
-    @field_validator("hinge_behind_corner")
-    @classmethod
-    def _wall_in_front_of_pin(cls, x: float, info: ValidationInfo) -> float:
-        d = _validated_before(info, "back_wall_angle_deg", "hinge_above_floor", "plate_thickness")
-        if d is None:
-            return x
-        lean = math.radians(d["back_wall_angle_deg"])
-        need = d["hinge_above_floor"] * math.tan(lean) + d["plate_thickness"]
-        if x <= need:
-            raise ValueError(f"puts the back wall behind the pin; needs > {need:.4g} m")
-        return x
+    def _cross_field(cls, value: float, info: ValidationInfo) -> float:
+        check, needs = _CROSS_FIELD_CHECKS[info.field_name]
+        d = _validated_before(info, *needs)
+        if d is not None:
+            check(value, d)
+        return value
 
 
 def heap_volume(strike_length: float, width: float) -> float:
