@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import typer
 
@@ -51,7 +52,37 @@ def _threads(threads: int | None) -> int | None:
     return threads
 
 
-def _pile_spec(machine, material, pile_file, scale, slice_width, full_width, height, shape, face_angle, seed):
+def _inputs(class_name: str, material_file: Path, *pile_options: Any) -> tuple[Any, Any, Any]:
+    """The catalog machine, the bulk material and the pile spec of a command (``pile_options``:
+    the arguments of :func:`_pile_spec` after the machine and the material)."""
+    from ..bucket import load_class
+    from ..calibration.material import load_bulk_material
+
+    machine = load_class(class_name)
+    material = load_bulk_material(material_file)
+    return machine, material, _pile_spec(machine, material, *pile_options)
+
+
+def _build_pile(spec: Any, material: Any, cache: Path, threads: int | None, json_out: bool) -> Any:
+    """The pile of ``spec``, from the cache or built (progress shown unless JSON is printed)."""
+    from ..shovel import build_pile
+
+    return build_pile(spec, material, cache_dir=cache, threads=threads, progress=not json_out)
+
+
+def _pile_spec(
+    machine,
+    material,
+    pile_file,
+    scale,
+    slice_width,
+    full_width,
+    height=None,
+    shape=None,
+    face_angle=None,
+    seed=None,
+):
+    """The pile file's spec (or the class's default pile) with the command line's overrides."""
     from ..shovel import default_pile_spec, load_pile_spec
 
     spec = load_pile_spec(pile_file) if pile_file is not None else default_pile_spec(machine, material)
@@ -99,16 +130,10 @@ def pile(
     json_out: bool = _JSON,
 ) -> None:
     """Build (or read from the cache) the pile a class's shovel pass runs in."""
-    from ..bucket import load_class
-    from ..calibration.material import load_bulk_material
-    from ..shovel import build_pile
-
-    machine = load_class(class_name)
-    mat = load_bulk_material(material)
-    spec = _pile_spec(
-        machine, mat, pile_file, scale, slice_width, full_width, height, shape, face_angle, seed
+    machine, mat, spec = _inputs(
+        class_name, material, pile_file, scale, slice_width, full_width, height, shape, face_angle, seed
     )
-    result = build_pile(spec, mat, cache_dir=cache, threads=_threads(threads), progress=not json_out)
+    result = _build_pile(spec, mat, cache, _threads(threads), json_out)
     if json_out:
         print_json(result.to_dict())
         return
@@ -161,15 +186,11 @@ def simulate(
     json_out: bool = _JSON,
 ) -> None:
     """Drive the class's bucket into the pile: shovel force, payload, cylinder pressures."""
-    from ..bucket import load_class
-    from ..calibration.material import load_bulk_material
-    from ..shovel import PassSpec, build_pile, read_trajectory
+    from ..shovel import PassSpec, read_trajectory
     from ..shovel import simulate as run_pass
     from ..shovel.output import summary_rows, write_outputs
 
-    machine = load_class(class_name)
-    mat = load_bulk_material(material)
-    spec = _pile_spec(machine, mat, pile_file, scale, slice_width, full_width, None, None, None, None)
+    machine, mat, spec = _inputs(class_name, material, pile_file, scale, slice_width, full_width)
     pass_kw = {}
     if speed is not None:
         pass_kw["speed"] = speed
@@ -188,7 +209,7 @@ def simulate(
         mesh = read_stl(bucket_stl)
     out = _out_dir(out)
     n_threads = _threads(threads)
-    pile_result = build_pile(spec, mat, cache_dir=cache, threads=n_threads, progress=not json_out)
+    pile_result = _build_pile(spec, mat, cache, n_threads, json_out)
     if engine == "liggghts":
         from ..shovel.reference import simulate_liggghts
 
