@@ -403,19 +403,19 @@ def _measure(sim: Any, spec: PileSpec, toe_x: float, back_x: float, length: floa
 
 
 def _check_spec(spec: PileSpec, material: Any, length: float) -> None:
-    if spec.periodic and spec.width < 4.0 * length:
-        raise InputError(
-            field="pile.slice_width",
-            value=spec.width,
-            allowed=f"at least 4 particle lengths = {4 * length:.4g} m at scale {spec.scale:g} "
-            "(narrower slices lock the particles across the period)",
+    """InputError for a slice narrower or a pile lower than 4 particle lengths ``length`` [m]."""
+    sizes = [("pile.height", spec.height, "")]
+    if spec.periodic:
+        sizes.insert(
+            0, ("pile.slice_width", spec.width, " (narrower slices lock the particles across the period)")
         )
-    if spec.height < 4.0 * length:
-        raise InputError(
-            field="pile.height",
-            value=spec.height,
-            allowed=f"at least 4 particle lengths = {4 * length:.4g} m at scale {spec.scale:g}",
-        )
+    for name, size, why in sizes:
+        if size < 4.0 * length:
+            raise InputError(
+                field=name,
+                value=size,
+                allowed=f"at least 4 particle lengths = {4 * length:.4g} m at scale {spec.scale:g}{why}",
+            )
 
 
 def build_pile(
