@@ -59,6 +59,29 @@ def _stem(path_stem: str | os.PathLike[str]) -> str:
     return s
 
 
+def _write_empty_vtu(stem: str, data: dict[str, Any]) -> str:
+    """A valid .vtu with no points (pyevtk refuses empty pieces), keeping the array names so
+    ParaView sees the same fields in every frame of a series (e.g. before insertion)."""
+    root = ET.Element("VTKFile", type="UnstructuredGrid", version="0.1", byte_order="LittleEndian")
+    piece = ET.SubElement(ET.SubElement(root, "UnstructuredGrid"), "Piece", NumberOfPoints="0",
+                          NumberOfCells="0")
+
+    def empty_array(parent: ET.Element, **attrs: str) -> None:
+        ET.SubElement(parent, "DataArray", format="ascii", **attrs).text = " "  # no values
+
+    empty_array(ET.SubElement(piece, "Points"), type="Float64", NumberOfComponents="3")
+    cells = ET.SubElement(piece, "Cells")
+    for name, kind in (("connectivity", "Int64"), ("offsets", "Int64"), ("types", "UInt8")):
+        empty_array(cells, type=kind, Name=name)
+    pd = ET.SubElement(piece, "PointData")
+    for name, value in data.items():
+        ncomp = "3" if isinstance(value, tuple) else "1"
+        empty_array(pd, type="Float64", Name=name, NumberOfComponents=ncomp)
+    path = stem + ".vtu"
+    ET.ElementTree(root).write(path, xml_declaration=True, encoding="utf-8")
+    return path
+
+
 def write_particles_vtk(
     path_stem: str | os.PathLike[str],
     positions: Any,
@@ -82,29 +105,6 @@ def write_particles_vtk(
     from pyevtk.hl import pointsToVTK
 
     return str(pointsToVTK(_stem(path_stem), x, y, z, data=data))
-
-
-def _write_empty_vtu(stem: str, data: dict[str, Any]) -> str:
-    """A valid .vtu with no points (pyevtk refuses empty pieces), keeping the array names so
-    ParaView sees the same fields in every frame of a series (e.g. before insertion)."""
-    root = ET.Element("VTKFile", type="UnstructuredGrid", version="0.1", byte_order="LittleEndian")
-    piece = ET.SubElement(ET.SubElement(root, "UnstructuredGrid"), "Piece", NumberOfPoints="0",
-                          NumberOfCells="0")
-
-    def empty_array(parent: ET.Element, **attrs: str) -> None:
-        ET.SubElement(parent, "DataArray", format="ascii", **attrs).text = " "  # no values
-
-    empty_array(ET.SubElement(piece, "Points"), type="Float64", NumberOfComponents="3")
-    cells = ET.SubElement(piece, "Cells")
-    for name, kind in (("connectivity", "Int64"), ("offsets", "Int64"), ("types", "UInt8")):
-        empty_array(cells, type=kind, Name=name)
-    pd = ET.SubElement(piece, "PointData")
-    for name, value in data.items():
-        ncomp = "3" if isinstance(value, tuple) else "1"
-        empty_array(pd, type="Float64", Name=name, NumberOfComponents=ncomp)
-    path = stem + ".vtu"
-    ET.ElementTree(root).write(path, xml_declaration=True, encoding="utf-8")
-    return path
 
 
 def write_mesh_vtk(
