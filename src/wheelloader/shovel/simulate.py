@@ -446,6 +446,42 @@ def _check_start_clear(pile: Pile, verts: np.ndarray, faces: np.ndarray, path: B
         )
 
 
+def _pass_simulation(
+    pile: Pile, case: ShovelCase, *, threads: int | None, failure_dir: Any, sensor_every: int
+) -> tuple[Any, Any]:
+    """The DEM run of a pass before its first step: the domain, the particle-particle,
+    particle-wall and particle-bucket interactions, the pile's walls and particles, the time
+    step and the bucket mesh on its path (torque about the hinge pin, the body origin).
+    Returns the simulation and the bucket's wall."""
+    from .. import dem
+
+    objs = pile.material_for_run().dem_objects()
+    sim = dem.Simulation(
+        dem.Box(case.box_lo, case.box_hi, periodic=(False, case.slice_mode, False)),
+        seed=pile.spec.seed,
+        threads=threads,
+        failure_dir=failure_dir,
+        overlap_tolerance=0.25,
+        sensor_every=sensor_every,
+    )
+    ore, steel, bucket_steel = objs["material"], objs["wall_material"], objs["bucket_material"]
+    sim.set_interaction(ore, ore, objs["interaction"])
+    sim.set_interaction(ore, steel, objs["wall_interaction"])
+    sim.set_interaction(ore, bucket_steel, objs["bucket_interaction"])
+    add_pile_walls(sim, pile.spec, objs, pile.back_x)
+    place_pile(sim, pile)
+    sim.dt = case.dt
+    wall = sim.add_mesh(
+        case.vertices,
+        case.faces,
+        bucket_steel,
+        name="bucket",
+        motion=case.shifted_path().motion(),
+        reference_point=(0, 0, 0),
+    )
+    return sim, wall
+
+
 def simulate(
     machine: Any,
     pile: Pile,
@@ -478,30 +514,7 @@ def simulate(
     pass_spec = start_clearance(pass_spec or PassSpec(), pile)
     trajectory = trajectory if trajectory is not None else standard_pass(machine, pass_spec)
     case = prepare_case(machine, pile, trajectory, pass_spec, relax_time=relax_time, bucket_mesh=bucket_mesh)
-    objs = pile.material_for_run().dem_objects()
-    sim = dem.Simulation(
-        dem.Box(case.box_lo, case.box_hi, periodic=(False, case.slice_mode, False)),
-        seed=pile.spec.seed,
-        threads=threads,
-        failure_dir=vtk_dir,
-        overlap_tolerance=0.25,
-        sensor_every=sensor_every,
-    )
-    ore, steel, bucket_steel = objs["material"], objs["wall_material"], objs["bucket_material"]
-    sim.set_interaction(ore, ore, objs["interaction"])
-    sim.set_interaction(ore, steel, objs["wall_interaction"])
-    sim.set_interaction(ore, bucket_steel, objs["bucket_interaction"])
-    add_pile_walls(sim, pile.spec, objs, pile.back_x)
-    place_pile(sim, pile)
-    sim.dt = case.dt
-    wall = sim.add_mesh(
-        case.vertices,
-        case.faces,
-        bucket_steel,
-        name="bucket",
-        motion=case.shifted_path().motion(),
-        reference_point=(0, 0, 0),
-    )
+    sim, wall = _pass_simulation(pile, case, threads=threads, failure_dir=vtk_dir, sensor_every=sensor_every)
     bucket = machine.bucket
     probe = _Probe(
         max(1, int(round(probe_interval / case.dt))),
