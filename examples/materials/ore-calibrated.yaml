@@ -82,4 +82,45 @@ calibrated:
     runs; result: the GP inversion, verified by one run; GP seed scatter 0.49 for
     repose_angle_deg (known scatter 0.61 for repose_angle_deg; the fit is kept >=
     0.71 x it)'
+  tolerances:
+    repose_angle_deg: 1.0
+  bounds:
+    restitution:
+    - 0.2
+    - 0.8
+    static_friction:
+    - 0.2
+    - 1.0
+    rolling_friction:
+    - 0.02
+    - 0.4
+  runs:
+  - restitution: 0.2943322757969398
+    static_friction: 0.4908110618126428
+    rolling_friction: 0.10091830271884439
+    repose_angle_deg: 52.0929905683575
+  - restitution: 0.6320752643132903
+    static_friction: 0.7527099017479917
+    rolling_friction: 0.0759458888519685
+    repose_angle_deg: 51.72494012586809
+  - restitution: 0.3057062447117121
+    static_friction: 0.9108836314489064
+    rolling_friction: 0.272889076268382
+    repose_angle_deg: 56.16740904250061
+  - restitution: 0.5491250440700214
+    static_friction: 0.676936484998004
+    rolling_friction: 0.35895758715280546
+    repose_angle_deg: 56.03042851852848
+  - restitution: 0.7089134791845269
+    static_friction: 0.34382779585748907
+    rolling_friction: 0.2043016406089233
+    repose_angle_deg: 52.21911707697445
+  - restitution: 0.4874396914567307
+    static_friction: 0.2911550463486003
+    rolling_friction: 0.319649207696067
+    repose_angle_deg: 52.71122359494202
+  - restitution: 0.6232792000891035
+    static_friction: 0.6944930043135786
+    rolling_friction: 0.06030652460744145
+    repose_angle_deg: 50.62429836620452
 bucket_calibrated: null
