@@ -316,3 +316,65 @@ def table(
     for note in result.notes:
         console.print(f"note: {note}")
     console.print(f"files in {out}")
+
+
+@app.command()
+def cosim(
+    material: Path = _MATERIAL,
+    class_name: str = typer.Option("35t", "--class", help="Catalog class with a drivetrain (35t)."),
+    strategy: str = typer.Option(
+        "slip-control", "--strategy", help="Torque split: equal, fixed, load or slip-control."
+    ),
+    all_strategies: bool = typer.Option(
+        False, "--all-strategies", help="Run every torque strategy on the same pile and compare them."
+    ),
+    out: Path = typer.Option(Path("out/cosim"), "--out", help="Output directory."),
+    interval: float = typer.Option(
+        0.01, "--interval", help="Coupling interval (s), from the DEM step to 0.05 s."
+    ),
+    approach_speed: float = typer.Option(1.0, "--approach-speed", help="Speed at the pile face (m/s)."),
+    scale: float = typer.Option(5.0, "--scale", help="Coarse-graining factor s of the particle size."),
+    cache: Path = _CACHE,
+    threads: int | None = _THREADS,
+    json_out: bool = _JSON,
+) -> None:
+    """Two-way co-simulation: traction drives the bucket into the pile, the pile pushes back."""
+    from ..bucket import load_class
+    from ..calibration.material import load_bulk_material
+    from ..drivetrain.strategies import STRATEGY_NAMES
+    from ..shovel.cosim import check_interval, run_strategies, vehicle_for
+    from ..shovel.table import check_scale
+
+    machine = load_class(class_name)
+    vehicle_for(machine)
+    if not all_strategies and strategy not in STRATEGY_NAMES:
+        raise InputError(field="--strategy", value=strategy, allowed=f"one of {', '.join(STRATEGY_NAMES)}")
+    check_interval(interval)
+    check_scale(scale)
+    n_threads = _threads(threads)
+    mat = load_bulk_material(material)
+    out = _out_dir(out)
+    names = list(STRATEGY_NAMES) if all_strategies else [strategy]
+    summary = run_strategies(
+        machine, mat, names, out, scale=scale, pile_cache=cache, interval=interval,
+        approach_speed=approach_speed, threads=n_threads, progress=not json_out,
+    )
+    if json_out:
+        print_json(summary)
+        return
+    rows = []
+    for name, s in summary["strategies"].items():
+        rows.append((
+            name, f"{s['peak_shovel_force_N'] / 1e3:.0f}", f"{s['min_insertion_speed_m_s']:.2f}",
+            f"{s['insertion_slip_energy_J'] / 1e3:.1f}",
+            f"{s['max_slip_front']:.3f}", f"{s['max_slip_rear']:.3f}",
+            f"{s['peak_front_motor_power_W'] / 1e3:.0f}", f"{s['peak_rear_motor_power_W'] / 1e3:.0f}",
+            f"{s.get('payload_kg', float('nan')) / 1e3:.2f}", f"{s.get('fill_factor', float('nan')):.2f}",
+        ))
+    print_table(
+        f"co-simulation: {machine.name}, {mat.name}, interval {summary['interval_s'] * 1e3:.1f} ms",
+        ["strategy", "peak force [kN]", "min speed [m/s]", "slip energy [kJ]", "slip front", "slip rear",
+         "front motors [kW]", "rear motors [kW]", "payload [t]", "fill"],
+        rows,
+    )
+    console.print(f"files in {out}")

@@ -101,6 +101,7 @@ class VehicleStepper:
         self._frames: list[pd.DataFrame] = []
         self._phases: list[dict] = []
         self._phase_info: dict = {}
+        self._phase_rows = []
 
     @property
     def position(self) -> float:
@@ -135,6 +136,7 @@ class VehicleStepper:
         self._phase_start = self.time
         self._phase_times = [0.0]
         self._phase_states = [self.y.copy()]
+        self._phase_rows: list[dict] = []
         self._phase_info = {"name": phase.name, "start_s": self.time, "terminated": False,
                             "target_insertion_m": target_insertion, "shovel": bool(insertion)}
 
@@ -146,6 +148,8 @@ class VehicleStepper:
         m = self._model
         t0 = self.time - self._phase_start
         t1 = t0 + float(duration)
+        if not self._phase_rows:  # the phase's first row, under the reaction of its first interval
+            self._phase_rows.append(m.evaluate(t0, self.y, full=True)[1])
         sol = solve_ivp(
             lambda t, yy: m.evaluate(t, yy), (t0, t1), self.y, method=_METHOD, rtol=self.rtol,
             atol=self._atol, max_step=float(duration), dense_output=True, jac_sparsity=self._sparsity,
@@ -159,6 +163,8 @@ class VehicleStepper:
         self.time += float(duration)
         self._phase_times.append(t1)
         self._phase_states.append(self.y.copy())
+        # recorded now: the reaction held over this interval is replaced before the next one
+        self._phase_rows.append(m.evaluate(t1, self.y, full=True)[1])
         start, dense = self._phase_start, sol.sol
         return lambda t: dense(np.asarray(t, float) - start)[0]
 
@@ -166,7 +172,9 @@ class VehicleStepper:
         if self._model is None or len(self._phase_times) < 2:
             return None
         t_rel = np.asarray(self._phase_times)
-        df = phase_frame(self._model, self._phase_start, t_rel, np.column_stack(self._phase_states))
+        df = phase_frame(
+            self._model, self._phase_start, t_rel, np.column_stack(self._phase_states), self._phase_rows
+        )
         ke = df["E_kinetic_J"].to_numpy()
         info = {**self._phase_info, "duration_s": float(t_rel[-1]), "ke_start_J": float(ke[0]),
                 "ke_end_J": float(ke[-1])}

@@ -278,11 +278,14 @@ class _PhaseModel:
     _eta_gen = 1.0
 
 
-def phase_frame(model: _PhaseModel, t0: float, t_rel: np.ndarray, ys: np.ndarray) -> pd.DataFrame:
+def phase_frame(
+    model: _PhaseModel, t0: float, t_rel: np.ndarray, ys: np.ndarray, rows: list[dict] | None = None
+) -> pd.DataFrame:
     """The output rows of one phase: the model's diagnostics at the phase times ``t_rel`` (S,) [s]
-    for the states ``ys`` (n, S), on the run clock (``t0`` [s] + ``t_rel``), with the kinetic
-    energy and the running energy integrals [J]."""
-    rows = [model.evaluate(float(tr), ys[:, j], full=True)[1] for j, tr in enumerate(t_rel)]
+    for the states ``ys`` (n, S) (or ``rows``, the diagnostics recorded as the run went), on the
+    run clock (``t0`` [s] + ``t_rel``), with the kinetic energy and the running energy integrals [J]."""
+    if rows is None:
+        rows = [model.evaluate(float(tr), ys[:, j], full=True)[1] for j, tr in enumerate(t_rel)]
     df = pd.DataFrame(rows)
     df.insert(0, "time_s", t0 + t_rel)
     df.insert(1, "phase", model.phase.name)

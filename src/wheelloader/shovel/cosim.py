@@ -50,6 +50,10 @@ from ..results import Result
 from .path import PassSpec, Trajectory, bucket_path, standard_pass
 
 __all__ = [
+    "coupled_pass",
+    "run_strategies",
+    "write_comparison",
+    "plot_strategies",
     "COUPLING_INTERVAL",
     "MAX_COUPLING_INTERVAL",
     "STALL_SPEED",
@@ -153,42 +157,13 @@ class ForceLawPile:
         return None
 
 
-class SidePlates:
-    """The side plates' earth-pressure load in slice mode
-    (:func:`~wheelloader.shovel.measure.side_plate_load`) at given bucket poses."""
-
-    def __init__(self, machine: Any, pile: Any) -> None:
-        from .measure import plate_points
-
-        bucket = machine.bucket
-        outline = np.vstack([bucket._section["inner"], bucket.strike_line(8)[::-1][1:-1]])
-        self.points, self.area = plate_points(outline, max(0.02, 0.02 * machine.bucket_depth))
-        self.edge = bucket.strike_line(32)
-        self.edge_ds = float(np.linalg.norm(self.edge[1] - self.edge[0]))
-        self.thickness = machine.config.bucket.plate_thickness
-        self.surface = pile.surface_height
-        self.density = pile.bulk_density if math.isfinite(pile.bulk_density) else 0.0
-        self.phi = pile.face_angle_deg if math.isfinite(pile.face_angle_deg) else pile.target_face_angle_deg
-        self.mu_w = float(pile.material.bucket_interaction().static_friction)
-
-    def load(self, hinge_x: np.ndarray, hinge_z: np.ndarray, angle: np.ndarray, dt: float):
-        """Force (T,2) [N] (world x, z) and moment (T,) [N m] (x-z view, counter-clockwise) on
-        both plates at the poses (T,), ``dt`` [s] apart."""
-        from .measure import side_plate_load
-
-        return side_plate_load(
-            self.points, self.area, self.edge, self.edge_ds, self.thickness, hinge_x, hinge_z, angle,
-            self.surface, self.density, self.phi, self.mu_w, dt,
-        )
-
-
 class _GrowingPath:
     """The bucket's pose so far on the pass clock (what the payload probe reads)."""
 
-    def __init__(self) -> None:
-        self.time = np.zeros(0)
-        self.position = np.zeros((0, 3))
-        self.bucket_angle = np.zeros(0)
+    def __init__(self, start: Any) -> None:
+        self.time = np.zeros(1)
+        self.position = np.array(start.position[:1])
+        self.bucket_angle = np.array(start.bucket_angle[:1])
 
     def extend(self, t: np.ndarray, position: np.ndarray, angle: np.ndarray) -> None:
         keep = t > (self.time[-1] if self.time.size else -np.inf)
@@ -219,16 +194,22 @@ class DEMPile:
         vtk_dir: Any = None,
         vtk_every: float = 0.1,
     ) -> None:
-        from .simulate import prepare_case
+        from .simulate import SidePlates, _pass_simulation, _payload_probe, prepare_case
 
         self.t_wall = time.perf_counter()
         self.machine, self.pile, self.pass_spec = machine, pile, pass_spec
         self.case = prepare_case(machine, pile, nominal, pass_spec, relax_time=relax_time)
-        self.path = _GrowingPath()
-        self.sim, self.wall, self.probe = _build_run(
-            machine, pile, self.case, None, threads=threads, sensor_every=sensor_every,
-            probe_interval=probe_interval, vtk_dir=vtk_dir, vtk_every=vtk_every, probe_path=self.path,
+        self.path = _GrowingPath(self.case.path)
+        self.sim, self.wall = _pass_simulation(
+            pile, self.case, threads=threads, failure_dir=vtk_dir, sensor_every=sensor_every,
+            motion=self.case.shifted_path().motion(),
         )
+        self.probe = _payload_probe(machine, self.case, probe_interval, path=self.path)
+        self.sim.add_writer(self.probe)
+        if vtk_dir is not None:
+            from .. import dem
+
+            self.sim.add_writer(dem.VTKWriter(vtk_dir, every_time=vtk_every, prefix="cosim"))
         self.dt = self.case.dt
         self.factor = machine.bucket_width / pile.width if self.case.slice_mode else 1.0
         self.sides = SidePlates(machine, pile) if self.case.slice_mode else None
@@ -300,63 +281,6 @@ class DEMPile:
             np.asarray(probe.time), np.asarray(probe.payload), run, window=window,
             final_positions=sim.spheres.positions, final_radii=sim.spheres.radii,
         )
-
-
-def _build_run(
-    machine: Any,
-    pile: Any,
-    case: Any,
-    motion: Any,
-    *,
-    threads: int | None,
-    sensor_every: int,
-    probe_interval: float,
-    vtk_dir: Any,
-    vtk_every: float,
-    probe_path: Any = None,
-) -> tuple[Any, Any, Any]:
-    """The DEM run of a pass: the simulation with the pile, its walls and the bucket mesh on
-    ``motion``, the bucket wall, and the payload probe (reading ``probe_path``, default the case's)."""
-    from matplotlib.path import Path as MplPath
-
-    from .. import dem
-    from .path import payload_polygon
-    from .pile import add_pile_walls, place_pile
-    from .simulate import _Probe
-
-    objs = pile.material_for_run().dem_objects()
-    sim = dem.Simulation(
-        dem.Box(case.box_lo, case.box_hi, periodic=(False, case.slice_mode, False)),
-        seed=pile.spec.seed,
-        threads=threads,
-        failure_dir=vtk_dir,
-        overlap_tolerance=0.25,
-        sensor_every=sensor_every,
-    )
-    ore, steel, bucket_steel = objs["material"], objs["wall_material"], objs["bucket_material"]
-    sim.set_interaction(ore, ore, objs["interaction"])
-    sim.set_interaction(ore, steel, objs["wall_interaction"])
-    sim.set_interaction(ore, bucket_steel, objs["bucket_interaction"])
-    add_pile_walls(sim, pile.spec, objs, pile.back_x)
-    place_pile(sim, pile)
-    sim.dt = case.dt
-    wall = sim.add_mesh(case.vertices, case.faces, bucket_steel, name="bucket", motion=motion,
-                        reference_point=(0, 0, 0))
-    bucket = machine.bucket
-    probe = _Probe(
-        max(1, int(round(probe_interval / case.dt))),
-        probe_path if probe_path is not None else case.path,
-        case.relax_time,
-        MplPath(payload_polygon(bucket)),
-        None if case.slice_mode else 0.5 * machine.config.bucket.inner_width,
-        bucket.outer_floor_z,
-        float(bucket.cutting_edge[0]),
-        float(bucket._profile["corner"][0]),
-    )
-    sim.add_writer(probe)
-    if vtk_dir is not None:
-        sim.add_writer(dem.VTKWriter(vtk_dir, every_time=vtk_every, prefix="shovel"))
-    return sim, wall, probe
 
 
 @dataclass(frozen=True)
@@ -557,3 +481,223 @@ def strategy_rows(results: Sequence[CosimResult]) -> pd.DataFrame:
             "fill factor": s.get("fill_factor", math.nan),
         })
     return pd.DataFrame(rows)
+
+
+def cosim_nominal_pass(
+    machine: Any, vehicle: Any, pile: Any, spec: PassSpec | None = None
+) -> tuple[PassSpec, Trajectory]:
+    """The pass (and its trajectory) a coupled run's DEM case is sized and checked for: the S1
+    pass at the vehicle's first-gear speed, the fastest the bucket can travel."""
+    from .simulate import start_clearance
+
+    spec = start_clearance(spec or PassSpec(), pile)
+    fast = dataclasses.replace(spec, speed=max(spec.speed, vehicle.first_gear_speed))
+    return spec, standard_pass(machine, fast)
+
+
+def coupled_pass(
+    machine: Any,
+    vehicle: Any,
+    pile: Any,
+    *,
+    strategy: Any = "load",
+    interval: float = COUPLING_INTERVAL,
+    approach_speed: float = 1.0,
+    pass_spec: PassSpec | None = None,
+    threads: int | None = None,
+    progress: bool = False,
+    vtk_dir: Any = None,
+) -> CosimResult:
+    """One coupled S1 pass of ``vehicle`` with class ``machine``'s bucket in the DEM ``pile``
+    (:class:`~wheelloader.shovel.pile.Pile`; the pile is copied, never changed)."""
+    spec, nominal = cosim_nominal_pass(machine, vehicle, pile, pass_spec)
+    model = DEMPile(machine, pile, nominal, spec, threads=threads, vtk_dir=vtk_dir)
+    return cosimulate(machine, vehicle, model, strategy=strategy, pass_spec=spec, interval=interval,
+                      approach_speed=approach_speed, progress=progress)
+
+
+def run_key(material: Any, machine: str, pile_spec: Any, strategy: str, interval: float,
+            approach_speed: float) -> str:
+    """Hash [hex] of everything a coupled pass depends on (the material, class, pile, strategy,
+    interval, approach speed and the engine and shovel code): a stored pass is reused only
+    under the same key."""
+    import hashlib
+    import json
+
+    from .pile import code_version
+
+    data = {
+        "material": material.model_dump(mode="json", exclude={"description"}),
+        "machine": machine, "pile": pile_spec.model_dump(mode="json"), "strategy": strategy,
+        "interval": float(interval), "approach_speed": float(approach_speed), "code": code_version(),
+    }
+    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:24]
+
+
+def run_strategies(
+    machine: Any,
+    material: Any,
+    strategies: Sequence[str],
+    out_dir: Any,
+    *,
+    scale: float = 5.0,
+    pile_cache: Any = None,
+    interval: float = COUPLING_INTERVAL,
+    approach_speed: float = 1.0,
+    threads: int | None = None,
+    progress: bool = False,
+) -> dict[str, Any]:
+    """The coupled pass of ``machine`` (a catalog :class:`~wheelloader.bucket.Machine`) in the
+    default pile of ``material`` for each torque strategy (names of
+    :data:`~wheelloader.drivetrain.strategies.STRATEGY_NAMES`), every pass on the same pile.
+    Each finished pass is written under ``out_dir/<strategy>`` with its key and reused when the
+    same command runs again (an interrupted comparison resumes). Writes the comparison table
+    (CSV, Markdown), the plots and ``summary.json``; returns the summary (SI units)."""
+    from pathlib import Path
+
+    from ..drivetrain.strategies import STRATEGY_NAMES
+    from .pile import build_pile, default_pile_spec
+
+    for name in strategies:
+        if name not in STRATEGY_NAMES:
+            raise InputError(field="--strategy", value=name, allowed=f"one of {', '.join(STRATEGY_NAMES)}")
+    check_interval(interval)
+    if not (math.isfinite(approach_speed) and 0.05 <= approach_speed <= 3.0):
+        raise InputError(field="--approach-speed", value=approach_speed, allowed="0.05 to 3 m/s")
+    vehicle = vehicle_for(machine)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    spec = default_pile_spec(machine, material, scale=scale)
+    pile = None
+    results = []
+    for name in strategies:
+        key = run_key(material, machine.name, spec, name, interval, approach_speed)
+        stored = _load_pass(out / name, key)
+        if stored is None:
+            if pile is None:
+                pile = build_pile(spec, material, cache_dir=pile_cache, threads=threads, progress=progress)
+            r = coupled_pass(machine, vehicle, pile, strategy=name, interval=interval,
+                             approach_speed=approach_speed, threads=threads, progress=progress)
+            stored = _save_pass(out / name, key, r)
+        results.append(stored)
+    return write_comparison(machine.name, material.name, results, out)
+
+
+def _save_pass(folder: Any, key: str, r: CosimResult) -> CosimResult:
+    import json
+
+    from ..results import to_jsonable
+    from .output import write_outputs
+
+    folder.mkdir(parents=True, exist_ok=True)
+    r.vehicle.to_csv(folder / "vehicle.csv", index=False)
+    r.coupling.to_csv(folder / "coupling.csv", index=False)
+    if r.pump is not None:
+        r.pump.to_csv(folder / "pump.csv", index=False)
+    if r.shovel is not None:
+        write_outputs(r.shovel, folder / "shovel")
+    data = {"key": key, "strategy": r.strategy, "interval_s": r.interval_s, "summary": r.summary}
+    (folder / "summary.json").write_text(json.dumps(to_jsonable(data), indent=2))
+    return r
+
+
+def _load_pass(folder: Any, key: str) -> CosimResult | None:
+    """A pass stored under ``folder`` with the same ``key``, or None."""
+    import json
+
+    try:
+        data = json.loads((folder / "summary.json").read_text())
+        if data.get("key") != key:
+            return None
+        veh = pd.read_csv(folder / "vehicle.csv")
+        coupling = pd.read_csv(folder / "coupling.csv")
+        pump = pd.read_csv(folder / "pump.csv") if (folder / "pump.csv").exists() else None
+    except (OSError, ValueError, KeyError):
+        return None
+    return CosimResult(
+        data["strategy"], float(data["interval_s"]), veh, coupling, None, pump, data["summary"]
+    )
+
+
+def write_comparison(
+    machine: str, material: str, results: Sequence[CosimResult], out: Any
+) -> dict[str, Any]:
+    """The strategy comparison under ``out``: ``comparison.csv`` / ``.md``, ``strategies.png``
+    (speed, slip, motor torque and power, shovel force against time) and ``summary.json``."""
+    import json
+
+    from ..results import to_jsonable
+
+    table = strategy_rows(results)
+    table.to_csv(out / "comparison.csv", index=False)
+    (out / "comparison.md").write_text(_markdown(table))
+    files = {"comparison_csv": str(out / "comparison.csv"), "comparison_md": str(out / "comparison.md"),
+             "plot": str(plot_strategies(results, out / "strategies.png", f"{machine}, {material}"))}
+    base = next((r for r in results if r.strategy == "equal"), results[0])
+    savings = {
+        r.strategy: {
+            "slip_energy_saved_J": base.summary["insertion_slip_energy_J"]
+            - r.summary["insertion_slip_energy_J"],
+            "fill_change": r.summary.get("fill_factor", math.nan) - base.summary.get("fill_factor", math.nan),
+        }
+        for r in results
+    }
+    summary = {"machine": machine, "material": material, "reference_strategy": base.strategy,
+               "strategies": {r.strategy: r.summary for r in results}, "against_reference": savings,
+               "interval_s": base.interval_s, "files": files}
+    (out / "summary.json").write_text(json.dumps(to_jsonable(summary), indent=2))
+    files["summary"] = str(out / "summary.json")
+    return summary
+
+
+def _markdown(table: pd.DataFrame) -> str:
+    """A DataFrame as a Markdown table (numbers to 4 significant digits)."""
+
+    def cell(v: Any) -> str:
+        return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+    lines = ["| " + " | ".join(table.columns) + " |", "|" + "---|" * len(table.columns)]
+    lines += ["| " + " | ".join(cell(v) for v in row) + " |" for row in table.itertuples(index=False)]
+    return "\n".join(lines) + "\n"
+
+
+def plot_strategies(results: Sequence[CosimResult], path: Any, title: str = "") -> Any:
+    """Speed, front and rear slip, front and rear motor torque and power, and the shovel force
+    against time, one colour per strategy; written to ``path`` (PNG)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 2, figsize=(11, 9), sharex=True)
+    panels = [
+        ("speed [m/s]", lambda v, c: [("", v["speed_m_s"])]),
+        ("shovel force [kN]", lambda v, c: [("", c["shovel_force_N"] / 1e3)]),
+        ("slip", lambda v, c: [("front", v[["slip_fl", "slip_fr"]].max(axis=1)),
+                               ("rear", v[["slip_rl", "slip_rr"]].max(axis=1))]),
+        ("motor torque [kN m]", lambda v, c: [("front", v["motor_torque_fl_Nm"] / 1e3),
+                                              ("rear", v["motor_torque_rl_Nm"] / 1e3)]),
+        ("motor power, axle [kW]", lambda v, c: [
+            ("front", (v["motor_mech_power_fl_W"] + v["motor_mech_power_fr_W"]) / 1e3),
+            ("rear", (v["motor_mech_power_rl_W"] + v["motor_mech_power_rr_W"]) / 1e3)]),
+        ("slip energy [kJ]", lambda v, c: [("", v["E_slip_J"] / 1e3)]),
+    ]
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, (label, get) in zip(axes.flat, panels, strict=True):
+        for i, r in enumerate(results):
+            t_v, t_c = r.vehicle["time_s"], r.coupling["time_s"]
+            for part, y in get(r.vehicle, r.coupling):
+                x = t_c if label.startswith("shovel") else t_v
+                ax.plot(x, y, color=colours[i % len(colours)], ls="--" if part == "rear" else "-",
+                        label=f"{r.strategy} {part}".strip())
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    axes[0, 0].legend(fontsize=8)
+    axes[1, 0].legend(fontsize=7, ncol=2)
+    fig.suptitle(f"co-simulation: {title} (dashed: rear axle)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

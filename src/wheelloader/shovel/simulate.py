@@ -447,12 +447,18 @@ def _check_start_clear(pile: Pile, verts: np.ndarray, faces: np.ndarray, path: B
 
 
 def _pass_simulation(
-    pile: Pile, case: ShovelCase, *, threads: int | None, failure_dir: Any, sensor_every: int
+    pile: Pile,
+    case: ShovelCase,
+    *,
+    threads: int | None,
+    failure_dir: Any,
+    sensor_every: int,
+    motion: Any = None,
 ) -> tuple[Any, Any]:
     """The DEM run of a pass before its first step: the domain, the particle-particle,
     particle-wall and particle-bucket interactions, the pile's walls and particles, the time
-    step and the bucket mesh on its path (torque about the hinge pin, the body origin).
-    Returns the simulation and the bucket's wall."""
+    step and the bucket mesh on ``motion`` (default: the case's path; torque about the hinge
+    pin, the body origin). Returns the simulation and the bucket's wall."""
     from .. import dem
 
     objs = pile.material_for_run().dem_objects()
@@ -476,10 +482,28 @@ def _pass_simulation(
         case.faces,
         bucket_steel,
         name="bucket",
-        motion=case.shifted_path().motion(),
+        motion=case.shifted_path().motion() if motion is None else motion,
         reference_point=(0, 0, 0),
     )
     return sim, wall
+
+
+def _payload_probe(machine: Any, case: ShovelCase, probe_interval: float, path: Any = None) -> _Probe:
+    """The reporter sampling the payload and the trapped spheres every ``probe_interval`` [s],
+    reading the bucket's pose from ``path`` (default: the case's)."""
+    from matplotlib.path import Path as MplPath
+
+    bucket = machine.bucket
+    return _Probe(
+        max(1, int(round(probe_interval / case.dt))),
+        case.path if path is None else path,
+        case.relax_time,
+        MplPath(payload_polygon(bucket)),
+        None if case.slice_mode else 0.5 * machine.config.bucket.inner_width,
+        bucket.outer_floor_z,
+        float(bucket.cutting_edge[0]),
+        float(bucket._profile["corner"][0]),
+    )
 
 
 def simulate(
@@ -506,8 +530,6 @@ def simulate(
     ``bucket_mesh`` a user's bucket (see :func:`prepare_case`). Returns a
     :class:`ShovelResult` (forces for the full bucket width).
     """
-    from matplotlib.path import Path as MplPath
-
     from .. import dem
 
     t_wall = time.perf_counter()
@@ -515,17 +537,7 @@ def simulate(
     trajectory = trajectory if trajectory is not None else standard_pass(machine, pass_spec)
     case = prepare_case(machine, pile, trajectory, pass_spec, relax_time=relax_time, bucket_mesh=bucket_mesh)
     sim, wall = _pass_simulation(pile, case, threads=threads, failure_dir=vtk_dir, sensor_every=sensor_every)
-    bucket = machine.bucket
-    probe = _Probe(
-        max(1, int(round(probe_interval / case.dt))),
-        case.path,
-        relax_time,
-        MplPath(payload_polygon(bucket)),
-        None if case.slice_mode else 0.5 * machine.config.bucket.inner_width,
-        bucket.outer_floor_z,
-        float(bucket.cutting_edge[0]),
-        float(bucket._profile["corner"][0]),
-    )
+    probe = _payload_probe(machine, case, probe_interval)
     sim.add_writer(probe)
     if vtk_dir is not None:
         sim.add_writer(dem.VTKWriter(vtk_dir, every_time=vtk_every, prefix="shovel"))
@@ -721,33 +733,39 @@ def _summary(
     )
 
 
+class SidePlates:
+    """The side plates' earth-pressure load in slice mode
+    (:func:`~wheelloader.shovel.measure.side_plate_load`) at given bucket poses."""
+
+    def __init__(self, machine: Any, pile: Pile) -> None:
+        bucket = machine.bucket
+        outline = np.vstack([bucket._section["inner"], bucket.strike_line(8)[::-1][1:-1]])
+        self.points, self.area = plate_points(outline, max(0.02, 0.02 * machine.bucket_depth))
+        self.edge = bucket.strike_line(32)
+        self.edge_ds = float(np.linalg.norm(self.edge[1] - self.edge[0]))
+        self.thickness = machine.config.bucket.plate_thickness
+        self.surface = pile.surface_height
+        self.density = pile.bulk_density if math.isfinite(pile.bulk_density) else 0.0
+        self.phi = pile.face_angle_deg if math.isfinite(pile.face_angle_deg) else pile.target_face_angle_deg
+        self.mu_w = float(pile.material.bucket_interaction().static_friction)
+
+    def load(
+        self, hinge_x: np.ndarray, hinge_z: np.ndarray, angle: np.ndarray, dt: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Force (T,2) [N] (world x, z) and moment (T,) [N m] (x-z view, counter-clockwise) on
+        both plates at the poses (T,) ``dt`` [s] apart: hinge pin position [m], bucket angle [rad]."""
+        return side_plate_load(
+            self.points, self.area, self.edge, self.edge_ds, self.thickness, hinge_x, hinge_z, angle,
+            self.surface, self.density, self.phi, self.mu_w, dt,
+        )  # fmt: skip
+
+
 def _side_plates(machine: Any, pile: Pile, path: BucketPath, t: np.ndarray):
     """Side-plate load (T,2) [N] and planar moment (T,) [N m] at times ``t`` (slice mode)."""
-    bucket = machine.bucket
-    outline = np.vstack([bucket._section["inner"], bucket.strike_line(8)[::-1][1:-1]])
-    spacing = max(0.02, 0.02 * machine.bucket_depth)
-    pts, area = plate_points(outline, spacing)
-    edge_line = bucket.strike_line(32)
-    ds = float(np.linalg.norm(edge_line[1] - edge_line[0]))
     # samples of the pose at a coarse rate (the rule is smooth): every 20 ms
     tt = np.arange(0.0, path.time[-1] + 1e-9, 0.02)
     hx = np.interp(tt, path.time, path.position[:, 0])
     hz = np.interp(tt, path.time, path.position[:, 2])
     ang = np.interp(tt, path.time, path.bucket_angle)
-    mu_w = float(pile.material.bucket_interaction().static_friction)
-    f, m = side_plate_load(
-        pts,
-        area,
-        edge_line,
-        ds,
-        machine.config.bucket.plate_thickness,
-        hx,
-        hz,
-        ang,
-        pile.surface_height,
-        pile.bulk_density if math.isfinite(pile.bulk_density) else 0.0,
-        pile.face_angle_deg if math.isfinite(pile.face_angle_deg) else pile.target_face_angle_deg,
-        mu_w,
-        0.02,
-    )
+    f, m = SidePlates(machine, pile).load(hx, hz, ang, 0.02)
     return (np.column_stack([np.interp(t, tt, f[:, 0]), np.interp(t, tt, f[:, 1])]), np.interp(t, tt, m))
