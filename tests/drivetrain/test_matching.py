@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from wheelloader.drivetrain import GRAVITY, ShovelForce, axle_loads, load_ground
@@ -82,3 +83,49 @@ def test_a_shovel_force_beyond_the_traction_limit_is_refused(vehicle):
         size_motors(vehicle, MatchRequirements(shovel_force=too_big))
     with pytest.raises(InputError, match="allowed_slip"):
         MatchRequirements(allowed_slip=1.5)
+
+
+def test_matching_beyond_the_traction_limit_sizes_for_what_the_tyres_transmit(vehicle):
+    """900 kN (the paper's measured 35 t force) is a result: the match sizes the motors for the
+    transmittable force (the root of F + f N = mu(s_allow) N, full bucket) and names the axle
+    that slips first; at that force the sized split uses each axle's traction exactly."""
+    from wheelloader.drivetrain.matching import max_feasible_shovel_force, slip_onset
+
+    r = match_power(vehicle, MatchRequirements(shovel_force=900e3))
+    q = r.requirements
+    limit = max_feasible_shovel_force(vehicle, MatchRequirements())
+    assert q["traction_limited"] and q["requested_shovel_force_N"] == 900e3
+    assert q["transmittable_shovel_force_N"] == pytest.approx(limit, rel=1e-9)
+    assert q["shovel_force_N"] == pytest.approx(0.999 * limit, rel=1e-9)
+    onset = slip_onset(vehicle, MatchRequirements(), r.ratings["shovel_front_share"], 900e3)
+    first = min(onset["slip_onset_front_N"], onset["slip_onset_rear_N"])
+    assert first == pytest.approx(limit, rel=0.01)  # the optimised split loads both axles to the limit
+    assert q["first_slipping_axle"] in ("front", "rear") and r.shovel["stalled"]
+    # by hand at the first axle's onset: its share of F + f N equals mu(s_allow) N_axle
+    ground = load_ground(vehicle.ground)
+    ax = axle_loads(vehicle, payload=vehicle.rated_payload, shovel_horizontal=first, payload_inertial=False)
+    axle = 0 if q["first_slipping_axle"] == "front" else 1
+    share = r.ratings["shovel_front_share"] if axle == 0 else 1 - r.ratings["shovel_front_share"]
+    demand = share * (first + ground.rolling_resistance * ax.total)
+    assert demand == pytest.approx(ground.traction.mu(0.2) * (ax.front, ax.rear)[axle], rel=1e-3)
+
+
+def test_a_dem_pass_is_read_as_a_force_along_the_insertion(tmp_path):
+    """A shoveling pass's time series becomes F(insertion): the insertion phase up to the
+    deepest point, depths made increasing, forces >= 0; its peak sizes the match."""
+    t = np.linspace(0.0, 4.0, 401)
+    depth = np.clip(np.minimum(0.8 * t - 0.2, 2.0), 0.0, None)  # in at 0.8 m/s, then the crowd
+    depth[300:] = depth[300] - 0.1 * (t[300:] - t[300])  # the crowd swings the edge back
+    force = 3e5 * depth**1.25
+    force[:10] = -50.0  # sensor noise before contact
+    csv = tmp_path / "timeseries.csv"
+    csv.write_text("time_s,insertion_depth_m,shovel_force_N\n"
+                   + "".join(f"{a},{b},{c}\n" for a, b, c in zip(t, depth, force, strict=True)))
+    history = ShovelForce.from_shovel_result(tmp_path)
+    assert history.kind == "distance" and np.all(np.diff(history.axis) > 0)
+    assert history.axis[-1] == pytest.approx(2.0)
+    assert history.peak == pytest.approx(3e5 * 2.0**1.25)
+    assert history(1.0, 0.0) == pytest.approx(3e5, rel=0.02)
+    assert np.all(history.force >= 0)
+    with pytest.raises(InputError, match="--shovel-result"):
+        ShovelForce.from_shovel_result(tmp_path / "nothing")

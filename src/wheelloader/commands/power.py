@@ -150,22 +150,36 @@ def match(
     peak_force_kN: float | None = typer.Option(None, "--peak-force-kN",
                                                help="Peak shovel force (default: empirical Eq. 1)."),
     force: Path | None = typer.Option(None, "--force", help="Shovel-force CSV to size and verify against."),
+    shovel_result: Path | None = typer.Option(
+        None, "--shovel-result",
+        help="A DEM pass (its timeseries.csv or folder, from `shovel simulate` or `shovel cosim`): size for "
+        "its force curve; Table 3 is then stated with the empirical force beside it."),
     allowed_slip: float = typer.Option(0.2, "--allowed-slip",
                                        help="Slip at which traction limits are taken."),
     pareto: bool = typer.Option(False, "--pareto", help="Also sweep the installed-power / slip-loss front."),
     vehicle: str = _VEHICLE, dt: float = _DT, json_out: bool = _JSON, plot: Path | None = _PLOT,
 ) -> None:
     """Match front and rear motor ratings, ratio and split; Table 3 of the paper in the same form."""
-    from ..drivetrain import load_vehicle
-    from ..drivetrain.matching import MatchRequirements, match_power
+    from ..drivetrain import ShovelForce, load_vehicle
+    from ..drivetrain.matching import PAPER_TABLE3, MatchRequirements, match_power
     from ..drivetrain.reports import match_report
 
+    given = [name for name, v in (("--peak-force-kN", peak_force_kN), ("--force", force),
+                                  ("--shovel-result", shovel_result)) if v is not None]
+    if shovel_result is not None and len(given) > 1:
+        raise InputError(field="/".join(given), value="several", allowed="--shovel-result alone")
     veh = load_vehicle(vehicle)
-    history = _force(force, veh, peak_force_kN) if (force is not None or peak_force_kN is not None) else None
+    if shovel_result is not None:
+        history = ShovelForce.from_shovel_result(shovel_result)
+    else:
+        scaled = force is not None or peak_force_kN is not None
+        history = _force(force, veh, peak_force_kN) if scaled else None
     req = MatchRequirements(allowed_slip=allowed_slip)
     result = match_power(veh, req, dt=dt, pareto=pareto, shovel_force=history)
     report = match_report(result)
-    table = {cond: report[cond] for cond in ("no_load", "full_load")}
+    cases = {"dem" if shovel_result is not None else "model": report}
+    if shovel_result is not None:
+        cases["empirical"] = match_report(match_power(veh, req, dt=dt))
     if plot is not None:
         from ..drivetrain.plots import plot_pareto, plot_run, plot_traction
 
@@ -176,16 +190,27 @@ def match(
             files.append(plot_pareto(result.pareto, plot / "pareto.png"))
         report["plots"] = [str(f) for f in files]
     if json_out:
-        print_json(report)
+        if shovel_result is None:
+            print_json(report)
+        else:
+            print_json({**cases, "field_test": PAPER_TABLE3["field_test"]})
         return
-    rows = [[cond, table[cond]["total_kW"], table[cond]["front_motor_kW"]["left"],
-             table[cond]["rear_motor_kW"]["left"], table[cond]["front_torque_share"]] for cond in table]
-    print_table("Table 3 form (model; paper: no load 456/114/114 kW, full load 576/213/71 kW)",
-                ["condition", "total [kW]", "each front motor [kW]", "each rear motor [kW]", "front share"],
-                rows)
-    r = result.ratings
-    typer.echo(f"front motor {r['front_motor']['peak_torque_Nm']:.0f} N m / "
-               f"{r['front_motor']['rated_power_W'] / 1e3:.0f} kW, rear motor "
-               f"{r['rear_motor']['peak_torque_Nm']:.0f} N m / "
-               f"{r['rear_motor']['rated_power_W'] / 1e3:.0f} kW, "
-               f"ratio {r['reduction_ratio']:.2f}, shovel front share {r['shovel_front_share']:.3f}")
+    rows = [[f"{cond} ({name})", rep[cond]["total_kW"], rep[cond]["front_motor_kW"]["left"],
+             rep[cond]["rear_motor_kW"]["left"], rep[cond]["front_torque_share"]]
+            for name, rep in cases.items() for cond in ("no_load", "full_load")]
+    print_table("Table 3 form (paper: no load 456/114/114 kW, full load 576/213/71 kW; field test "
+                "112.7 kW no load, 211.4 / 72.1 kW front / rear full load, ~3,500 N m peak torque)",
+                ["condition (shovel force)", "total [kW]", "each front motor [kW]", "each rear motor [kW]",
+                 "front share"], rows)
+    for name, rep in cases.items():
+        r, q = rep["ratings"], rep["requirements"]
+        typer.echo(f"{name}: front motor {r['front_motor']['peak_torque_Nm']:.0f} N m / "
+                   f"{r['front_motor']['rated_power_W'] / 1e3:.0f} kW, rear motor "
+                   f"{r['rear_motor']['peak_torque_Nm']:.0f} N m / "
+                   f"{r['rear_motor']['rated_power_W'] / 1e3:.0f} kW, "
+                   f"ratio {r['reduction_ratio']:.2f}, shovel front share {r['shovel_front_share']:.3f}")
+        if q.get("traction_limited"):
+            typer.echo(f"  the tyres transmit at most {q['transmittable_shovel_force_N'] / 1e3:.0f} kN of "
+                       f"the {q['requested_shovel_force_N'] / 1e3:.0f} kN asked: the "
+                       f"{q['first_slipping_axle']} axle slips first; the motors are sized for the force "
+                       "that can be transmitted")

@@ -40,7 +40,7 @@ from .summary import RunSummary
 from .vehicle import GRAVITY, Vehicle, axle_loads
 
 __all__ = ["MatchRequirements", "MatchResult", "MotorSizing", "size_motors", "pareto_front", "match_power",
-           "PAPER_TABLE3", "max_feasible_shovel_force"]
+           "PAPER_TABLE3", "max_feasible_shovel_force", "slip_onset"]
 
 PAPER_TABLE3 = {
     "no_load": {"total_W": 456e3, "front_motor_W": 114e3, "rear_motor_W": 114e3},
@@ -298,6 +298,35 @@ def max_feasible_shovel_force(vehicle: Vehicle, req: MatchRequirements | None = 
     return float(brentq(margin, 0.0, hi, xtol=1.0))
 
 
+def slip_onset(vehicle: Vehicle, req: MatchRequirements, front_share: float, force_max: float) -> dict:
+    """Where each axle reaches its traction limit at the allowed slip as the shovel force rises
+    (full bucket, quasi-steady, the tractive effort split ``front_share`` / 1 - ``front_share``):
+    ``slip_onset_front_N`` and ``slip_onset_rear_N`` (None: not below ``force_max`` [N]) and
+    ``first_slipping_axle`` (``front``, ``rear`` or None)."""
+    from scipy.optimize import brentq
+
+    ground = vehicle.ground_model(req.ground)
+    mu = float(ground.traction.mu(req.allowed_slip))
+    f = ground.rolling_resistance
+
+    def margin(F: float, axle: int) -> float:
+        ax = axle_loads(vehicle, payload=vehicle.rated_payload, shovel_horizontal=F, payload_inertial=False)
+        share = front_share if axle == 0 else 1.0 - front_share
+        return mu * (ax.front, ax.rear)[axle] - share * (F + f * ax.total)
+
+    onset: list[float | None] = []
+    for axle in (0, 1):
+        if margin(0.0, axle) <= 0:
+            onset.append(0.0)
+        elif margin(force_max, axle) > 0:
+            onset.append(None)
+        else:
+            onset.append(float(brentq(margin, 0.0, force_max, args=(axle,), xtol=1.0)))
+    known = [(v, name) for v, name in zip(onset, ("front", "rear"), strict=True) if v is not None]
+    return {"slip_onset_front_N": onset[0], "slip_onset_rear_N": onset[1],
+            "first_slipping_axle": min(known)[1] if known else None}
+
+
 def pareto_front(vehicle: Vehicle, req: MatchRequirements | None = None,
                  weights: tuple[float, ...] = (0.0, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0)) -> list[dict]:
     """Installed power [W] vs shovel slip power [W] for a sweep of ``slip_weight``."""
@@ -332,7 +361,11 @@ def match_power(vehicle: Vehicle, requirements: MatchRequirements | None = None,
     req = requirements or MatchRequirements()
     if shovel_force is not None:
         req = replace(req, shovel_force=shovel_force.peak)
-    sized = size_motors(vehicle, req)
+    requested = req.shovel_force if req.shovel_force is not None else ShovelForce.empirical(vehicle).peak
+    transmittable = max_feasible_shovel_force(vehicle, req)
+    limited = requested > transmittable
+    # a force the tyres cannot transmit is a result: size for what they can, say which axle slips
+    sized = size_motors(vehicle, replace(req, shovel_force=0.999 * transmittable) if limited else req)
     # round the ratings up to a buildable catalogue step (10 N m, 1 kW)
     Tf = math.ceil(sized.front_motor_peak_torque_Nm / 10) * 10
     Tr = math.ceil(sized.rear_motor_peak_torque_Nm / 10) * 10
@@ -357,8 +390,14 @@ def match_power(vehicle: Vehicle, requirements: MatchRequirements | None = None,
                "rear_motor": {"peak_torque_Nm": Tr, "rated_power_W": Pr},
                "reduction_ratio": sized.reduction_ratio, "installed_power_W": 2 * Pf + 2 * Pr,
                "shovel_front_share": sized.shovel_front_share}
+    traction = {
+        "requested_shovel_force_N": requested,
+        "transmittable_shovel_force_N": transmittable,
+        "traction_limited": limited,
+        **slip_onset(vehicle, req, sized.shovel_front_share, max(requested, transmittable)),
+    }
     return MatchResult(
-        ratings=ratings, requirements=sized.requirements, table3=table,
+        ratings=ratings, requirements={**sized.requirements, **traction}, table3=table,
         shares={"no_load_acceleration": table["no_load"]["front_torque_share"],
                 "full_load_acceleration": table["full_load"]["front_torque_share"],
                 "shovel_optimised": sized.shovel_front_share,

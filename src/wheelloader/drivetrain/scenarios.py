@@ -118,6 +118,32 @@ class ShovelForce:
                    label=str(path))
 
     @classmethod
+    def from_shovel_result(cls, path: str | Path) -> ShovelForce:
+        """The force against insertion depth of a DEM shoveling pass: ``path`` is the pass's
+        ``timeseries.csv`` (``wheelloader shovel simulate`` or ``shovel cosim``) or a folder
+        holding it. The insertion phase up to the deepest point, the depth made strictly
+        increasing (its running maximum, repeated depths dropped), the smoothed shovel force."""
+        path = Path(path)
+        for candidate in (path, path / "timeseries.csv", path / "shovel" / "timeseries.csv"):
+            if candidate.is_file():
+                path = candidate
+                break
+        else:
+            raise InputError(field="--shovel-result", value=str(path),
+                             allowed="a shoveling pass's timeseries.csv or the folder that holds it")
+        table = read_csv(path, [Column("time_s", "s"), Column("insertion_depth_m", "m", ge=0),
+                                Column("shovel_force_N", "N", lt=1e9)], increasing="time_s", min_rows=2)
+        depth = np.asarray(table["insertion_depth_m"])
+        force = np.asarray(table["shovel_force_N"])
+        end = int(np.argmax(depth)) + 1
+        depth, force = np.maximum.accumulate(depth[:end]), np.maximum(force[:end], 0.0)
+        keep = np.concatenate([[True], np.diff(depth) > 1e-6])
+        if np.count_nonzero(keep) < 2:
+            raise InputError(field="insertion_depth_m", value=float(depth.max()), source=str(path),
+                             allowed="a pass whose bucket goes into the pile (insertion depth > 0)")
+        return cls(kind="distance", axis=depth[keep], force=force[keep], label=f"DEM pass {path}")
+
+    @classmethod
     def empirical(cls, vehicle: Vehicle, K: float = EMPIRICAL_K, k: float = EMPIRICAL_k,
                   points: int = 60) -> ShovelForce:
         """Force along the insertion from the paper's Eq. (1)-(2), F(L) = 9.8 K L^1.25 B kN,
