@@ -6,9 +6,11 @@ ASABE D497.
 
 Public API: :func:`load_vehicle`, :func:`simulate`, :func:`match_power`, :func:`demo_stage`,
 scenario builders :func:`accelerate`, :func:`shovel`, :func:`v_cycle`, :class:`ShovelForce`,
-:class:`Strategy`.
+:class:`Strategy`; :class:`VehicleStepper` advances the vehicle one coupling interval at a time
+(the co-simulation with the DEM pile, :mod:`wheelloader.shovel.cosim`).
 """
 from .components import DieselEngine, Generator, Inverter, PumpMotor, Reducer, TractionMotor
+from .coupling import HeldPileReaction, VehicleStepper
 from .dynamics import ENERGY_TERMS, WHEELS, energy_balance, simulate, simulate_wheel, summarize
 from .scenarios import Phase, Scenario, ShovelForce, accelerate, shovel, v_cycle
 from .strategies import STRATEGY_NAMES, Strategy, make_strategy
@@ -18,6 +20,7 @@ from .vehicle import GRAVITY, AxleLoads, Vehicle, axle_loads, ground_names, load
 
 __all__ = [
     "AxleLoads", "DieselEngine", "ENERGY_TERMS", "EnergyBalance", "GRAVITY", "Generator", "Ground",
+    "HeldPileReaction", "VehicleStepper",
     "Inverter", "Phase", "PumpMotor", "Reducer", "RunSummary", "STRATEGY_NAMES", "Scenario",
     "ShovelForce", "Strategy", "TractionCurve", "TractionMotor", "Tyre", "Vehicle", "WHEELS",
     "accelerate", "axle_loads", "energy_balance", "ground_names", "load_ground", "load_vehicle",

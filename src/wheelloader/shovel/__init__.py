@@ -10,7 +10,9 @@ lift- and tilt-cylinder forces and pressures over time, and their peaks);
 :func:`~wheelloader.shovel.output.write_outputs` writes the tables, plots and JSON;
 :func:`class_table` runs the standard pass of every loader class with one material beside
 the empirical Eq. 1 and :func:`bucket_force`, the analytic force model (F1-F5 of PAPER
-section 4 on the fundamental earthmoving equation).
+section 4 on the fundamental earthmoving equation). :func:`run_strategies` and
+:func:`coupled_pass` couple the pass to the loader's drivetrain (traction and wheel slip
+push the bucket in, the pile pushes back; :mod:`wheelloader.shovel.cosim`).
 
     from wheelloader import shovel
     from wheelloader.bucket import load_class
@@ -25,6 +27,7 @@ Units: SI throughout (N, m, s, kg, Pa).
 
 from __future__ import annotations
 
+from .cosim import CosimResult, cosimulate, coupled_pass, run_strategies
 from .force_model import BucketForceBreakdown, bucket_force, force_along_insertion
 from .path import BucketPath, PassSpec, Trajectory, bucket_path, read_trajectory, standard_pass
 from .pile import Pile, PileSpec, build_pile, default_pile_spec, load_pile_spec
@@ -36,6 +39,7 @@ __all__ = [
     "BucketForceBreakdown",
     "BucketPath",
     "ClassTable",
+    "CosimResult",
     "PassSpec",
     "Pile",
     "PileSpec",
@@ -46,10 +50,13 @@ __all__ = [
     "bucket_path",
     "build_pile",
     "class_table",
+    "cosimulate",
+    "coupled_pass",
     "default_pile_spec",
     "force_along_insertion",
     "load_pile_spec",
     "read_trajectory",
+    "run_strategies",
     "simulate",
     "standard_pass",
 ]

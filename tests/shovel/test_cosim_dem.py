@@ -1,0 +1,70 @@
+"""The co-simulation with the DEM pile: the 35 t loader's traction drives its bucket into the pile.
+
+The 35 t class's default pile of the bundled ore (slice mode, s = 5), the coupled S1 pass
+under the load-proportional split at two coupling intervals, 10 ms and 5 ms. Truths:
+
+* convergence in the coupling interval: halving it changes the peak shovel force and the
+  slip energy of the insertion by less than 2 %;
+* conservation of energy on the DEM-coupled run: the energy the drivetrain delivers to the
+  wheels equals the kinetic energy change plus the work on the bucket, rolling resistance and
+  slip (the vehicle's integrals and its speeds), within 1 %;
+* kinematic consistency: the bucket in the DEM follows the vehicle's travel to within 1 mm.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytestmark = [pytest.mark.slow, pytest.mark.validation]
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def passes(tmp_path_factory):
+    from wheelloader.bucket import load_class
+    from wheelloader.calibration.material import load_bulk_material
+    from wheelloader.shovel import build_pile, default_pile_spec
+    from wheelloader.shovel.cosim import coupled_pass, vehicle_for
+
+    machine = load_class("35t")
+    vehicle = vehicle_for(machine)
+    ore = load_bulk_material(ROOT / "examples" / "materials" / "ore.yaml")
+    cache = tmp_path_factory.mktemp("cosim_piles")
+    pile = build_pile(default_pile_spec(machine, ore, scale=5.0), ore, cache_dir=cache)
+    return {h: coupled_pass(machine, vehicle, pile, strategy="load", interval=h) for h in (0.01, 0.005)}
+
+
+def test_halving_the_coupling_interval_changes_peak_force_and_slip_energy_under_2_percent(passes):
+    coarse, fine = passes[0.01].summary, passes[0.005].summary
+    for key in ("dem_peak_shovel_force_N", "insertion_slip_energy_J"):
+        assert fine[key] > 0
+        assert coarse[key] == pytest.approx(fine[key], rel=0.02), key
+
+
+def test_energy_is_conserved_on_the_dem_coupled_pass(passes):
+    from wheelloader.bucket import load_class
+    from wheelloader.drivetrain.summary import WHEELS
+    from wheelloader.shovel.cosim import vehicle_for
+
+    r = passes[0.005]
+    df = r.vehicle
+    end = df.iloc[-1]
+    vehicle = vehicle_for(load_class("35t"))
+    losses = sum(end[f"E_{k}_J"] for k in ("copper", "iron", "constant", "reducer", "inverter"))
+    rotors = np.array([m.rotor_inertia for m in vehicle.motors()])
+    J = vehicle.tyre.wheel_inertia + rotors * vehicle.reducer.ratio**2
+    omega = df[[f"wheel_speed_{w}_rad_s" for w in WHEELS]].to_numpy()
+    ke = 0.5 * vehicle.empty_mass * df["speed_m_s"].to_numpy() ** 2 + 0.5 * (J * omega**2).sum(axis=1)
+    sinks = sum(end[f"E_{k}_J"] for k in ("shovel", "rolling", "slip", "grade"))
+    assert end["E_shovel_J"] > 1e5
+    assert end["E_dc_traction_J"] - losses == pytest.approx(ke[-1] - ke[0] + sinks, rel=0.01)
+
+
+def test_the_bucket_follows_the_vehicle(passes):
+    c = passes[0.01].coupling
+    assert np.max(np.abs(c["bucket_travel_m"] - c["travel_m"])) < 1e-3
+    assert c["insertion_m"].max() >= passes[0.01].summary["target_insertion_m"] - 0.05
