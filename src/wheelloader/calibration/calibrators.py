@@ -394,7 +394,15 @@ class Calibrator:
         predictor = found.predictor
         samples = problem.samples
         mask = predictor(samples)[0] if predictor is not None else np.zeros(len(samples), bool)
-        inside, ranges, frac = _consistent(samples, mask, factors, lo, hi)
+        # a run within tolerance is consistent by direct evidence, whatever the interpolant says
+        # (a grid's best run at a corner of the box lies where no sample of it falls)
+        matched = [r for r in problem.evaluate.rows if np.isfinite(r["mismatch"]) and r["mismatch"] <= 1.0]
+        runs_inside = np.array([[r[f] for f in factors] for r in matched]).reshape(-1, len(factors))
+        inside, ranges, frac = _consistent(
+            np.vstack([samples, runs_inside]), np.concatenate([mask, np.ones(len(runs_inside), bool)]),
+            factors, lo, hi,
+        )
+        frac = float(mask.mean()) if mask.size else 0.0
         k = len(factors)
         names = ", ".join(t.name for t in tgts)
         identif = (

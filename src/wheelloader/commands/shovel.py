@@ -377,4 +377,10 @@ def cosim(
          "front motors [kW]", "rear motors [kW]", "payload [t]", "fill"],
         rows,
     )
+    ref = summary["reference_strategy"]
+    for name, d in summary["against_reference"].items():
+        if name != ref:
+            saved = d["slip_energy_saved_J"] / 1e3
+            console.print(f"{name} against {ref}: slip energy saved {saved:+.1f} kJ, "
+                          f"fill factor {d['fill_change']:+.3f}")
     console.print(f"files in {out}")
