@@ -113,6 +113,18 @@ class VehicleStepper:
         """Vehicle speed [m/s]."""
         return float(self.y[1])
 
+    def max_downward_force(self, keep: float = 0.1) -> float:
+        """The largest downward force [N] on the bucket the machine can react at the present
+        horizontal reaction while its rear axle keeps ``keep`` of its empty static load: beyond
+        it the machine tips forward over its front axle, so no larger force reaches the bucket
+        (its tipping load)."""
+        v = self.vehicle
+        f_h = self.reaction.horizontal
+        rear0 = axle_loads(v, shovel_horizontal=f_h, shovel_vertical=0.0, grade=self.grade).rear
+        empty = axle_loads(v, grade=self.grade).rear
+        lever = v.shovel_point_ahead_of_front_axle / v.wheelbase  # rear unload per newton down
+        return max((rear0 - keep * empty) / lever, 0.0)
+
     @property
     def acceleration(self) -> float:
         """Vehicle acceleration [m/s^2] at the present state under the held reaction."""

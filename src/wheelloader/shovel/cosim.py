@@ -24,6 +24,12 @@ Default ``h`` = 10 ms (:data:`COUPLING_INTERVAL`): the bucket moves 6-19 mm at
 ms) are integrated inside the vehicle step, so the lag is a small share of every time scale;
 halving it is checked to change the peak force and the slip energy by under 2 %.
 
+The bucket is driven on its path whatever it meets (the DEM's bucket is kinematic), but the
+machine can press it down only up to its tipping load: a downward reaction larger than the
+one that leaves the rear axle 10 % of its empty load is cut there before it reaches the
+vehicle, and the time it was cut is reported (``tipping_time_s``; a real machine would tip
+forward or its cylinders would reach their relief pressure).
+
 The command (the standard S1 pass, :func:`~wheelloader.shovel.path.standard_pass`): full
 throttle in first gear into the pile (the drivetrain's shovel scenario) until the cutting edge
 reaches the insertion depth L = k L1 - or the machine stalls (speed under 0.02 m/s for 1 s) or
@@ -288,7 +294,9 @@ class CosimResult(Result):
     """One coupled pass (SI units): ``vehicle`` the drivetrain time history (one row per
     interval; columns of :func:`wheelloader.drivetrain.dynamics.simulate`), ``coupling`` the
     exchanged quantities per interval (``time_s``, ``travel_m``, ``insertion_m``,
-    ``shovel_force_N`` and ``downward_force_N`` held for the next interval, ``speed_m_s``),
+    ``shovel_force_N`` and ``downward_force_N`` the pile model's interval means, the downward
+    force the vehicle could react, ``downward_force_applied_N`` (at most its tipping load),
+    ``speed_m_s``),
     ``shovel`` the DEM pass (:class:`~wheelloader.shovel.simulate.ShovelResult`, None for a
     force law), ``pump`` the pump motor's power per DEM sample (``time_s``, ``hydraulic_W``,
     ``electrical_W``), ``summary`` the figures of :func:`coupled_summary`."""
@@ -348,13 +356,18 @@ def cosimulate(
         travel = _predicted_travel(stepper, bucket_travel, tk - t)
         lift, tilt = command.strokes(tk, crowd_start)
         f_h, f_down = pile_model.advance(tk, travel, lift, tilt)
-        stepper.reaction.horizontal, stepper.reaction.downward = max(f_h, 0.0), f_down
+        stepper.reaction.horizontal = max(f_h, 0.0)
+        # the bucket is driven on its path whatever it meets; the machine can press it down only
+        # up to its tipping load (the rear axle lifting), which is what reaches the vehicle
+        f_applied = min(f_down, stepper.max_downward_force())
+        stepper.reaction.downward = f_applied
         stepper.advance(h)
         t, bucket_travel = float(tk[-1]), float(travel[-1])
         for key, values in zip(knots, (tk, travel, lift, tilt), strict=True):
             knots[key].append(values if not knots[key] else values[1:])
         rows.append({"time_s": t, "travel_m": stepper.position, "bucket_travel_m": bucket_travel,
                      "insertion_m": pile_model.insertion, "shovel_force_N": f_h, "downward_force_N": f_down,
+                     "downward_force_applied_N": f_applied,
                      "speed_m_s": stepper.speed, "phase": "insertion" if crowd_start is None else "crowd"})
         if bar is not None:
             bar[0].update(bar[1], completed=t, rate=f"{t / max(time.perf_counter() - t_wall, 1e-9):.3f}")
@@ -446,6 +459,10 @@ def coupled_summary(
         "max_adhesion_use_front": float(rs.max_adhesion_use_front),
         "max_adhesion_use_rear": float(rs.max_adhesion_use_rear),
         "stalled": bool(rs.stalled),
+        "tipping_time_s": float(
+            np.sum(coupling["downward_force_N"] > coupling["downward_force_applied_N"] + 1.0)
+            * (coupling["time_s"].iloc[1] - coupling["time_s"].iloc[0] if len(coupling) > 1 else 0.0)
+        ),
         "energy_balance_error": float(rs.energy_balance_error),
         "duration_s": float(veh["time_s"].iloc[-1]),
     }
