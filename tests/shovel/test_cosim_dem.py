@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
-def passes(tmp_path_factory):
+def passes(request):
     from wheelloader.bucket import load_class
     from wheelloader.calibration.material import load_bulk_material
     from wheelloader.shovel import build_pile, default_pile_spec
@@ -33,7 +33,7 @@ def passes(tmp_path_factory):
     machine = load_class("35t")
     vehicle = vehicle_for(machine)
     ore = load_bulk_material(ROOT / "examples" / "materials" / "ore.yaml")
-    cache = tmp_path_factory.mktemp("cosim_piles")
+    cache = request.config.cache.mkdir("cosim-piles")  # kept between runs: the pile is the same
     pile = build_pile(default_pile_spec(machine, ore, scale=5.0), ore, cache_dir=cache)
     return {h: coupled_pass(machine, vehicle, pile, strategy="load", interval=h) for h in (0.01, 0.005)}
 

@@ -133,12 +133,11 @@ def table_jobs(
     classes: Sequence[str],
     *,
     scale: float = 5.0,
-    pile_cache: str | Path | None = None,
-    threads: int | None = None,
     window: float = 0.1,
 ) -> list[Any]:
     """One sweep job per class: the standard pass in the class's default pile (the job input of
-    :func:`~wheelloader.calibration.mechanical.shovel_simulation`)."""
+    :func:`~wheelloader.calibration.mechanical.shovel_simulation`; the pile cache and threads are
+    run settings, given to the runner, so they do not enter the job's key)."""
     from ..bucket import load_class
     from ..calibration.sweeps import Job
     from .pile import code_version, default_pile_spec
@@ -151,13 +150,10 @@ def table_jobs(
             "material": base,
             "machine": machine.name,
             "pile": default_pile_spec(machine, material, scale=scale).model_dump(mode="json"),
-            "pile_cache": None if pile_cache is None else str(pile_cache),
             "trajectory": None,
             "window": float(window),
             "code": code_version(),
         }
-        if threads is not None:
-            params["threads"] = int(threads)
         jobs.append(Job(params, label=machine.name))
     return jobs
 
@@ -287,7 +283,7 @@ def class_table(
     internal friction angle of the analytic model (default: the model's from the material);
     ``simulator`` replaces :func:`~wheelloader.calibration.mechanical.shovel_simulation`.
     """
-    from ..calibration.mechanical import shovel_simulation
+    from ..calibration.mechanical import ShovelRunner
     from ..calibration.sweeps import ResultStore, run_sweep
     from ..empirical.model import EmpiricalModel, calibrate
 
@@ -302,11 +298,11 @@ def class_table(
         notes.append(
             f"measured rows not in the table's classes: {', '.join(unknown)} (used in the refit only)"
         )
-    jobs = table_jobs(material, names, scale=scale, pile_cache=pile_cache, threads=threads)
+    jobs = table_jobs(material, names, scale=scale)
     st = ResultStore(store)
     report = run_sweep(
         jobs,
-        simulator or shovel_simulation,
+        simulator or ShovelRunner(pile_cache, threads),
         st,
         workers=workers,
         scheduler=scheduler,
