@@ -98,13 +98,17 @@ def peaked_vehicle() -> Vehicle:
     return Vehicle.model_validate(data)
 
 
-def test_slip_starts_at_the_traction_limit_under_equal_split() -> None:
-    """A pile force rising at a constant rate: under equal split each axle pushes half of the
-    total; slip runs away on the axle that first reaches mu_peak times its load. By hand: the
-    total = pile force + rolling resistance + m a, with the deceleration a = -tau rate / m that
-    the driver's speed controller (gain m / tau) settles to under a force ramp, and the axle
-    loads of the statics (vehicle.axle_loads) with that deceleration's load transfer."""
+@pytest.mark.parametrize("strategy, front_share, slipping", [("equal", 0.5, "rear"), ("fixed", 0.8, "front")])
+def test_slip_starts_at_the_traction_limit(strategy, front_share, slipping) -> None:
+    """A pile force rising at a constant rate: each axle pushes its share of the total (equal
+    split: half; fixed split: ``front_share`` at the front); slip runs away on the axle that
+    first reaches mu_peak times its load - under equal split the rear, lighter on this machine
+    (45 % of the static load), under an 80 % front split the front. By hand: the total = pile
+    force + rolling resistance + m a, with the deceleration a = -tau rate / m that the driver's
+    speed controller (gain m / tau) settles to under a force ramp, and the axle loads of the
+    statics (vehicle.axle_loads) with that deceleration's load transfer."""
     from wheelloader.drivetrain.dynamics import _SPEED_TAU
+    from wheelloader.drivetrain.strategies import Strategy
 
     vehicle = peaked_vehicle()
     s_peak, mu_peak = vehicle.ground_model().traction.peak()
@@ -116,14 +120,16 @@ def test_slip_starts_at_the_traction_limit_under_equal_split() -> None:
 
     def margins(force: float) -> tuple[float, float]:
         loads = axle_loads(vehicle, acceleration=acc, shovel_horizontal=force, shovel_vertical=fv * force)
-        half = 0.5 * (force + f_rr * (m * 9.81 + fv * force) + m * acc)
-        return mu_peak * loads.front - half, mu_peak * loads.rear - half
+        total = force + f_rr * (m * 9.81 + fv * force) + m * acc
+        return mu_peak * loads.front - front_share * total, mu_peak * loads.rear - (1 - front_share) * total
 
     onsets = [brentq(lambda f, k=k: margins(f)[k], 1e3, 5e6) for k in (0, 1)]
     axle = int(np.argmin(onsets))  # 0 front, 1 rear
+    assert ("front", "rear")[axle] == slipping
     pile = ForceLawPile(lambda x, t: rate * t, fv)
     spec = PassSpec(insertion_depth=100.0)
-    r = cosimulate(MACHINE, vehicle, pile, strategy="equal", interval=0.01, pass_spec=spec,
+    split = Strategy(strategy, front_share=front_share)
+    r = cosimulate(MACHINE, vehicle, pile, strategy=split, interval=0.01, pass_spec=spec,
                    approach_speed=vehicle.first_gear_speed, max_insertion_time=1.2 * min(onsets) / rate)
     df, c = r.vehicle, r.coupling
     slips = [df[cols].max(axis=1).to_numpy() for cols in (["slip_fl", "slip_fr"], ["slip_rl", "slip_rr"])]

@@ -35,7 +35,12 @@ def passes(request):
     ore = load_bulk_material(ROOT / "examples" / "materials" / "ore.yaml")
     cache = request.config.cache.mkdir("cosim-piles")  # kept between runs: the pile is the same
     pile = build_pile(default_pile_spec(machine, ore, scale=5.0), ore, cache_dir=cache)
-    return {h: coupled_pass(machine, vehicle, pile, strategy="load", interval=h) for h in (0.01, 0.005)}
+    runs = {h: coupled_pass(machine, vehicle, pile, strategy="load", interval=h) for h in (0.01, 0.005)}
+    for h, r in runs.items():  # the figures docs/validation-drivetrain.md records (pytest -s)
+        keys = ("dem_peak_shovel_force_N", "peak_shovel_force_N", "insertion_slip_energy_J", "slip_energy_J",
+                "insertion_reached_m", "payload_kg", "tipping_time_s", "energy_balance_error", "wall_time_s")
+        print(f"cosim h = {h}:", {k: r.summary.get(k) for k in keys})
+    return runs
 
 
 def test_halving_the_coupling_interval_changes_peak_force_and_slip_energy_under_2_percent(passes):
