@@ -115,12 +115,16 @@ class VehicleStepper:
 
     def max_downward_force(self, keep: float = 0.1) -> float:
         """The largest downward force [N] on the bucket the machine can react at the present
-        horizontal reaction while its rear axle keeps ``keep`` of its empty static load: beyond
-        it the machine tips forward over its front axle, so no larger force reaches the bucket
-        (its tipping load)."""
+        horizontal reaction while its rear axle keeps ``keep`` of its empty static load, braked
+        by that reaction: beyond it the machine tips forward over its front axle, so no larger
+        force reaches the bucket (its tipping load)."""
         v = self.vehicle
         f_h = self.reaction.horizontal
-        rear0 = axle_loads(v, shovel_horizontal=f_h, shovel_vertical=0.0, grade=self.grade).rear
+        # with the load transfer of the hardest braking: all of f_h decelerating the machine plus
+        # the speed controller's own braking (its demand m dv / tau, about 2 m/s^2 from a pass speed)
+        braking = -f_h / v.empty_mass - 2.0
+        rear0 = axle_loads(v, acceleration=braking, shovel_horizontal=f_h, shovel_vertical=0.0,
+                           grade=self.grade).rear
         empty = axle_loads(v, grade=self.grade).rear
         lever = v.shovel_point_ahead_of_front_axle / v.wheelbase  # rear unload per newton down
         return max((rear0 - keep * empty) / lever, 0.0)
