@@ -333,6 +333,9 @@ def cosim(
         0.01, "--interval", help="Coupling interval (s), from the DEM step to 0.05 s."
     ),
     approach_speed: float = typer.Option(1.0, "--approach-speed", help="Speed at the pile face (m/s)."),
+    front_share: float = typer.Option(
+        0.75, "--front-share", help="Front torque share of the fixed split (default: the paper's 213/284)."
+    ),
     scale: float = typer.Option(5.0, "--scale", help="Coarse-graining factor s of the particle size."),
     cache: Path = _CACHE,
     threads: int | None = _THREADS,
@@ -357,7 +360,7 @@ def cosim(
     names = list(STRATEGY_NAMES) if all_strategies else [strategy]
     summary = run_strategies(
         machine, mat, names, out, scale=scale, pile_cache=cache, interval=interval,
-        approach_speed=approach_speed, threads=n_threads, progress=not json_out,
+        approach_speed=approach_speed, threads=n_threads, progress=not json_out, front_share=front_share,
     )
     if json_out:
         print_json(summary)

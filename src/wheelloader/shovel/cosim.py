@@ -53,6 +53,7 @@ import pandas as pd
 
 from ..errors import InputError
 from ..results import Result
+from ..validation import check_range
 from .path import PassSpec, Trajectory, bucket_path, standard_pass
 
 __all__ = [
@@ -533,8 +534,12 @@ def coupled_pass(
                       approach_speed=approach_speed, progress=progress)
 
 
+#: front share of the fixed split [-]: the paper's full-load power split, 213 / (213 + 71) kW
+FIXED_FRONT_SHARE = 0.75
+
+
 def run_key(material: Any, machine: str, pile_spec: Any, strategy: str, interval: float,
-            approach_speed: float) -> str:
+            approach_speed: float, front_share: float | None = None) -> str:
     """Hash [hex] of everything a coupled pass depends on (the material, class, pile, strategy,
     interval, approach speed and the engine and shovel code): a stored pass is reused only
     under the same key."""
@@ -548,6 +553,8 @@ def run_key(material: Any, machine: str, pile_spec: Any, strategy: str, interval
         "machine": machine, "pile": pile_spec.model_dump(mode="json"), "strategy": strategy,
         "interval": float(interval), "approach_speed": float(approach_speed), "code": code_version(),
     }
+    if front_share is not None:
+        data["front_share"] = float(front_share)
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:24]
 
 
@@ -563,11 +570,13 @@ def run_strategies(
     approach_speed: float = 1.0,
     threads: int | None = None,
     progress: bool = False,
+    front_share: float = FIXED_FRONT_SHARE,
 ) -> dict[str, Any]:
     """The coupled pass of ``machine`` (a catalog :class:`~wheelloader.bucket.Machine`) in the
     default pile of ``material`` for each torque strategy (names of
     :data:`~wheelloader.drivetrain.strategies.STRATEGY_NAMES`), every pass on the same pile.
-    Each finished pass is written under ``out_dir/<strategy>`` with its key and reused when the
+    ``front_share`` [-] of the ``fixed`` split (default :data:`FIXED_FRONT_SHARE`). Each finished
+    pass is written under ``out_dir/<strategy>`` with its key and reused when the
     same command runs again (an interrupted comparison resumes). Writes the comparison table
     (CSV, Markdown), the plots and ``summary.json``; returns the summary (SI units)."""
     from pathlib import Path
@@ -587,13 +596,18 @@ def run_strategies(
     spec = default_pile_spec(machine, material, scale=scale)
     pile = None
     results = []
+    from ..drivetrain.strategies import Strategy
+
+    check_range("--front-share", front_share, ge=0.0, le=1.0)
     for name in strategies:
-        key = run_key(material, machine.name, spec, name, interval, approach_speed)
+        share = front_share if name == "fixed" else None
+        key = run_key(material, machine.name, spec, name, interval, approach_speed, share)
         stored = _load_pass(out / name, key)
         if stored is None:
             if pile is None:
                 pile = build_pile(spec, material, cache_dir=pile_cache, threads=threads, progress=progress)
-            r = coupled_pass(machine, vehicle, pile, strategy=name, interval=interval,
+            strategy = Strategy(name, front_share=front_share) if share is not None else name
+            r = coupled_pass(machine, vehicle, pile, strategy=strategy, interval=interval,
                              approach_speed=approach_speed, threads=threads, progress=progress)
             stored = _save_pass(out / name, key, r)
         results.append(stored)
