@@ -52,9 +52,9 @@ def test_halving_the_coupling_interval_changes_slip_energy_and_payload_under_2_p
 
 
 @pytest.mark.xfail(
-    reason="not met: the peak of the 0.1 s-averaged shovel force moved 2.5 % (618 vs 603 kN) - a "
-    "micrometre change of the bucket path gives the DEM another particle arrangement, whose peak "
-    "scatters by a few per cent (docs/validation-drivetrain.md)",
+    reason="not always met: the peak of the 0.1 s-averaged shovel force moved 2.5 % (1 thread) and "
+    "1.5 % (2 threads) - a micrometre change of the bucket path gives the DEM another particle "
+    "arrangement, whose peak scatters by a few per cent (docs/validation-drivetrain.md)",
     strict=False,
 )
 def test_halving_the_coupling_interval_changes_the_peak_force_under_2_percent(passes):
