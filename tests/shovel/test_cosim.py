@@ -61,23 +61,31 @@ def test_coupled_law_matches_the_drivetrain_replay(strategy) -> None:
     assert coupled.summary["peak_shovel_force_N"] == pytest.approx(600e3, rel=0.005)
 
 
-def test_energy_is_conserved_over_the_pass() -> None:
-    """Work of the wheel torques (the energy the drivetrain delivers to the wheels: DC input
-    less the motor, reducer and inverter losses) = kinetic energy change (from the speeds of
-    the last and first rows) + work on the bucket + rolling resistance + slip losses, over the
-    pass; the work on the bucket also against the trapezoid of the held force times speed."""
-    pile = ForceLawPile(square_law, VEHICLE.shovel_vertical_fraction)
-    df = cosimulate(MACHINE, VEHICLE, pile, strategy="equal", interval=0.01).vehicle
+def energy_terms(df, vehicle: Vehicle) -> tuple[float, float, float]:
+    """Over a run's time history ``df``: the work of the wheel torques (the energy the drivetrain
+    delivers to the wheels: DC input less the motor, reducer and inverter losses), the kinetic
+    energy change from the speeds of the last and first rows (vehicle and rotating parts), and
+    the work on the bucket, rolling resistance, slip and grade together [J]."""
     end = df.iloc[-1]
     losses = sum(end[f"E_{k}_J"] for k in ("copper", "iron", "constant", "reducer", "inverter"))
-    wheel_work = end["E_dc_traction_J"] - losses
-    rotors = np.array([m.rotor_inertia for m in VEHICLE.motors()])
-    J = VEHICLE.tyre.wheel_inertia + rotors * VEHICLE.reducer.ratio**2
+    rotors = np.array([m.rotor_inertia for m in vehicle.motors()])
+    J = vehicle.tyre.wheel_inertia + rotors * vehicle.reducer.ratio**2
     omega = df[[f"wheel_speed_{w}_rad_s" for w in WHEELS]].to_numpy()
-    ke = 0.5 * VEHICLE.empty_mass * df["speed_m_s"].to_numpy() ** 2 + 0.5 * (J * omega**2).sum(axis=1)
+    ke = 0.5 * vehicle.empty_mass * df["speed_m_s"].to_numpy() ** 2 + 0.5 * (J * omega**2).sum(axis=1)
     sinks = sum(end[f"E_{k}_J"] for k in ("shovel", "rolling", "slip", "grade"))
+    return float(end["E_dc_traction_J"] - losses), float(ke[-1] - ke[0]), float(sinks)
+
+
+def test_energy_is_conserved_over_the_pass() -> None:
+    """Work of the wheel torques = kinetic energy change + work on the bucket + rolling
+    resistance + slip losses, over the pass (:func:`energy_terms`); the work on the bucket
+    also against the trapezoid of the held force times speed."""
+    pile = ForceLawPile(square_law, VEHICLE.shovel_vertical_fraction)
+    df = cosimulate(MACHINE, VEHICLE, pile, strategy="equal", interval=0.01).vehicle
+    wheel_work, ke_change, sinks = energy_terms(df, VEHICLE)
+    end = df.iloc[-1]
     assert end["E_shovel_J"] > 4e5  # the pile took most of the work
-    assert wheel_work == pytest.approx(ke[-1] - ke[0] + sinks, rel=0.01)
+    assert wheel_work == pytest.approx(ke_change + sinks, rel=0.01)
     t = df["time_s"].to_numpy()
     assert np.trapezoid(df["shovel_power_W"].to_numpy(), t) == pytest.approx(end["E_shovel_J"], rel=0.01)
 

@@ -63,22 +63,15 @@ def test_halving_the_coupling_interval_changes_the_peak_force_under_2_percent(pa
 
 
 def test_energy_is_conserved_on_the_dem_coupled_pass(passes):
+    from test_cosim import energy_terms  # the same balance as on the force-law runs
+
     from wheelloader.bucket import load_class
-    from wheelloader.drivetrain.summary import WHEELS
     from wheelloader.shovel.cosim import vehicle_for
 
-    r = passes[0.005]
-    df = r.vehicle
-    end = df.iloc[-1]
-    vehicle = vehicle_for(load_class("35t"))
-    losses = sum(end[f"E_{k}_J"] for k in ("copper", "iron", "constant", "reducer", "inverter"))
-    rotors = np.array([m.rotor_inertia for m in vehicle.motors()])
-    J = vehicle.tyre.wheel_inertia + rotors * vehicle.reducer.ratio**2
-    omega = df[[f"wheel_speed_{w}_rad_s" for w in WHEELS]].to_numpy()
-    ke = 0.5 * vehicle.empty_mass * df["speed_m_s"].to_numpy() ** 2 + 0.5 * (J * omega**2).sum(axis=1)
-    sinks = sum(end[f"E_{k}_J"] for k in ("shovel", "rolling", "slip", "grade"))
-    assert end["E_shovel_J"] > 1e5
-    assert end["E_dc_traction_J"] - losses == pytest.approx(ke[-1] - ke[0] + sinks, rel=0.01)
+    df = passes[0.005].vehicle
+    wheel_work, ke_change, sinks = energy_terms(df, vehicle_for(load_class("35t")))
+    assert df.iloc[-1]["E_shovel_J"] > 1e5
+    assert wheel_work == pytest.approx(ke_change + sinks, rel=0.01)
 
 
 def test_the_bucket_follows_the_vehicle(passes):

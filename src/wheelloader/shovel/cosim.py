@@ -54,6 +54,7 @@ import pandas as pd
 from ..errors import InputError
 from ..results import Result
 from ..validation import check_range
+from .measure import to_world_xz
 from .path import PassSpec, Trajectory, bucket_path, standard_pass
 
 __all__ = [
@@ -119,12 +120,8 @@ class S1Command:
 
     def __init__(self, machine: Any, spec: PassSpec) -> None:
         self.nominal = standard_pass(machine, spec)
-        r = spec.ramp_time
-        depth = spec.insertion_depth
-        if depth is None:
-            depth = spec.k_insertion * machine.bucket_depth
-        self.insertion_depth = float(depth)
-        self.drive_time = (spec.gap + depth) / spec.speed + r
+        self.insertion_depth = float(spec.depth(machine))
+        self.drive_time = spec.drive_time(machine)
         self.duration = float(self.nominal.time[-1] - self.drive_time)
 
     def strokes(self, t: np.ndarray, crowd_start: float | None) -> tuple[np.ndarray, np.ndarray]:
@@ -160,7 +157,8 @@ class ForceLawPile:
         mean = float(np.trapezoid(f, t) / (t[-1] - t[0]))
         return mean, self.downward_fraction * mean
 
-    def finish(self, trajectory: Trajectory) -> None:
+    def finish(self, trajectory: Trajectory, window: float = 0.1) -> None:
+        """A force law leaves no shoveling pass to assemble."""
         return None
 
 
@@ -201,7 +199,7 @@ class DEMPile:
         vtk_dir: Any = None,
         vtk_every: float = 0.1,
     ) -> None:
-        from .simulate import SidePlates, _pass_simulation, _payload_probe, prepare_case
+        from .simulate import SidePlates, _attach_reporters, _pass_simulation, prepare_case
 
         self.t_wall = time.perf_counter()
         self.machine, self.pile, self.pass_spec = machine, pile, pass_spec
@@ -211,12 +209,9 @@ class DEMPile:
             pile, self.case, threads=threads, failure_dir=vtk_dir, sensor_every=sensor_every,
             motion=self.case.shifted_path().motion(),
         )
-        self.probe = _payload_probe(machine, self.case, probe_interval, path=self.path)
-        self.sim.add_writer(self.probe)
-        if vtk_dir is not None:
-            from .. import dem
-
-            self.sim.add_writer(dem.VTKWriter(vtk_dir, every_time=vtk_every, prefix="cosim"))
+        self.probe = _attach_reporters(
+            self.sim, machine, self.case, probe_interval, vtk_dir, vtk_every, prefix="cosim", path=self.path
+        )
         self.dt = self.case.dt
         self.factor = machine.bucket_width / pile.width if self.case.slice_mode else 1.0
         self.sides = SidePlates(machine, pile) if self.case.slice_mode else None
@@ -261,33 +256,19 @@ class DEMPile:
             sf, _ = self.sides.load(pos[:, 0], pos[:, 2], angle, float(t[1] - t[0]))
             fx += float(np.mean(sf[:, 0]))
             fz += float(np.mean(sf[:, 1]))
-        tip = self.machine.bucket.cutting_edge
-        c, s = math.cos(float(angle[-1])), math.sin(float(angle[-1]))
-        self.insertion = max(float(pos[-1, 0] + c * tip[0] - s * tip[1]) - self.pile.toe_x, 0.0)
+        tip = to_world_xz(np.atleast_2d(self.machine.bucket.cutting_edge), pos[-1, 0], pos[-1, 2], angle[-1])
+        self.insertion = max(float(tip[0, 0]) - self.pile.toe_x, 0.0)
         return -fx, -fz
 
     def finish(self, trajectory: Trajectory, window: float = 0.1) -> Any:
         """The pass as a :class:`~wheelloader.shovel.simulate.ShovelResult` (the actual path)."""
-        from .simulate import assemble
+        from .simulate import finish_pass
 
-        case = self.case
         path = bucket_path(self.machine, trajectory, toe_x=self.pile.toe_x, gap=self.pass_spec.gap,
-                           edge_height=case.edge_height)
-        case = dataclasses.replace(case, path=path)
-        sim, h, probe = self.sim, self.wall.history, self.probe
-        run = {
-            "particles": len(sim.particles),
-            "spheres": int(sim.spheres.radii.shape[0]),
-            "steps": int(sim.step_count - self.steps0),
-            "wall_time_s": time.perf_counter() - self.t_wall,
-            "removed": int(sim.removed_count),
-            "trapped_max": int(max(probe.trapped)) if probe.trapped else 0,
-        }
-        return assemble(
-            self.machine, self.pile, case, trajectory, h.time - case.relax_time, h.force, h.torque,
-            np.asarray(probe.time), np.asarray(probe.payload), run, window=window,
-            final_positions=sim.spheres.positions, final_radii=sim.spheres.radii,
-        )
+                           edge_height=self.case.edge_height)
+        case = dataclasses.replace(self.case, path=path)
+        return finish_pass(self.machine, self.pile, case, trajectory, self.sim, self.wall, self.probe,
+                           self.steps0, self.t_wall, window)
 
 
 @dataclass(frozen=True)
@@ -384,7 +365,7 @@ def cosimulate(
     if bar is not None:
         bar[0].stop()
     trajectory = Trajectory(*(np.concatenate(knots[k]) for k in knots), source="co-simulation")
-    shovel = pile_model.finish(trajectory, window) if isinstance(pile_model, DEMPile) else None
+    shovel = pile_model.finish(trajectory, window)
     veh = stepper.frame()
     coupling = pd.DataFrame(rows)
     pump = _pump_power(shovel, vehicle) if shovel is not None else None
@@ -581,7 +562,7 @@ def run_strategies(
     (CSV, Markdown), the plots and ``summary.json``; returns the summary (SI units)."""
     from pathlib import Path
 
-    from ..drivetrain.strategies import STRATEGY_NAMES
+    from ..drivetrain.strategies import STRATEGY_NAMES, Strategy
     from .pile import build_pile, default_pile_spec
 
     for name in strategies:
@@ -590,15 +571,13 @@ def run_strategies(
     check_interval(interval)
     if not (math.isfinite(approach_speed) and 0.05 <= approach_speed <= 3.0):
         raise InputError(field="--approach-speed", value=approach_speed, allowed="0.05 to 3 m/s")
+    check_range("--front-share", front_share, ge=0.0, le=1.0)
     vehicle = vehicle_for(machine)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     spec = default_pile_spec(machine, material, scale=scale)
     pile = None
     results = []
-    from ..drivetrain.strategies import Strategy
-
-    check_range("--front-share", front_share, ge=0.0, le=1.0)
     for name in strategies:
         share = front_share if name == "fixed" else None
         key = run_key(material, machine.name, spec, name, interval, approach_speed, share)

@@ -97,6 +97,17 @@ class PassSpec:
     ramp_time: float = 0.1
     k_insertion: float = 1.013
 
+    def depth(self, machine: Any) -> float:
+        """The insertion depth [m]: ``insertion_depth``, or k L1 of ``machine`` without one."""
+        if self.insertion_depth is not None:
+            return self.insertion_depth
+        return self.k_insertion * machine.bucket_depth
+
+    def drive_time(self, machine: Any) -> float:
+        """Time [s] of the drive-in over ``gap`` + :meth:`depth` (a trapezoid of speed with
+        ramps r covers v (T - r))."""
+        return (self.gap + self.depth(machine)) / self.speed + self.ramp_time
+
     def __post_init__(self) -> None:
         for name in ("speed", "rack_back_time", "raise_time", "ramp_time"):
             v = getattr(self, name)
@@ -138,14 +149,10 @@ def standard_pass(machine: Any, spec: PassSpec | None = None, *, sample_rate: fl
     the toe); the ramps are compensated so the distance is exact.
     """
     spec = spec or PassSpec()
-    depth = (
-        spec.insertion_depth if spec.insertion_depth is not None else spec.k_insertion * machine.bucket_depth
-    )
     lift0, tilt0 = machine.dig_strokes
     lift_max, tilt_max = machine.linkage.stroke_limits
-    distance = spec.gap + depth
     r = spec.ramp_time
-    t_drive = distance / spec.speed + r  # a trapezoid of speed with ramps r covers v (T - r)
+    t_drive = spec.drive_time(machine)
     tilt_speed = tilt_max / spec.rack_back_time
     lift_speed = lift_max / spec.raise_time
     t_crowd = (tilt_max - tilt0) / tilt_speed + r

@@ -530,21 +530,55 @@ def simulate(
     ``bucket_mesh`` a user's bucket (see :func:`prepare_case`). Returns a
     :class:`ShovelResult` (forces for the full bucket width).
     """
-    from .. import dem
-
     t_wall = time.perf_counter()
     pass_spec = start_clearance(pass_spec or PassSpec(), pile)
     trajectory = trajectory if trajectory is not None else standard_pass(machine, pass_spec)
     case = prepare_case(machine, pile, trajectory, pass_spec, relax_time=relax_time, bucket_mesh=bucket_mesh)
     sim, wall = _pass_simulation(pile, case, threads=threads, failure_dir=vtk_dir, sensor_every=sensor_every)
-    probe = _payload_probe(machine, case, probe_interval)
-    sim.add_writer(probe)
-    if vtk_dir is not None:
-        sim.add_writer(dem.VTKWriter(vtk_dir, every_time=vtk_every, prefix="shovel"))
+    probe = _attach_reporters(sim, machine, case, probe_interval, vtk_dir, vtk_every)
     steps0 = sim.step_count
     sim.run(relax_time, progress=False)
     wall.history.clear()
     sim.run(trajectory.duration, progress=progress)
+    return finish_pass(machine, pile, case, trajectory, sim, wall, probe, steps0, t_wall, window)
+
+
+def _attach_reporters(
+    sim: Any,
+    machine: Any,
+    case: ShovelCase,
+    probe_interval: float,
+    vtk_dir: Any,
+    vtk_every: float,
+    *,
+    prefix: str = "shovel",
+    path: Any = None,
+) -> _Probe:
+    """Attach the payload probe (reading the bucket pose from ``path``, default the case's) and,
+    with ``vtk_dir``, the ParaView writer every ``vtk_every`` [s]; returns the probe."""
+    from .. import dem
+
+    probe = _payload_probe(machine, case, probe_interval, path=path)
+    sim.add_writer(probe)
+    if vtk_dir is not None:
+        sim.add_writer(dem.VTKWriter(vtk_dir, every_time=vtk_every, prefix=prefix))
+    return probe
+
+
+def finish_pass(
+    machine: Any,
+    pile: Pile,
+    case: ShovelCase,
+    trajectory: Trajectory,
+    sim: Any,
+    wall: Any,
+    probe: _Probe,
+    steps0: int,
+    t_wall: float,
+    window: float,
+) -> ShovelResult:
+    """The :class:`ShovelResult` of a pass run in ``sim`` (:func:`assemble` of its bucket sensor
+    and payload probe, with the engine's counts since step ``steps0`` and wall clock ``t_wall``)."""
     h = wall.history
     run = {
         "particles": len(sim.particles),
@@ -559,7 +593,7 @@ def simulate(
         pile,
         case,
         trajectory,
-        h.time - relax_time,
+        h.time - case.relax_time,
         h.force,
         h.torque,
         np.asarray(probe.time),
