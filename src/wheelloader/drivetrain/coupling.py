@@ -1,20 +1,18 @@
 """The loader's longitudinal dynamics advanced one coupling interval at a time.
 
 A co-simulation (:mod:`wheelloader.shovel.cosim`) alternates this model with a pile model (the
-DEM or a force law): the vehicle advances over one interval against the pile reaction held
-from the previous interval, the bucket then follows the vehicle's travel through the pile,
-and the pile's reaction averaged over that interval is held for the next one (an explicit,
-staggered exchange with a zero-order hold, as EDEM's couplings to RecurDyn and Adams pass
-forces). The equations, the torque strategies, the DC bus and the energy integrals are those
-of :func:`wheelloader.drivetrain.dynamics.simulate` (the same right-hand side); only the pile
-reaction differs: a held horizontal force [N] (regularised at standstill, so the pile never
-pushes the machine back) and a held downward force [N] on the bucket (the weight of the
-payload and the pile's vertical reaction), which shifts the axle loads.
+DEM or a force law): the pile model advances over one interval with the bucket on a path
+predicted from this vehicle's state, and the vehicle then advances over the same interval
+against the pile's reaction averaged over it (held: a zero-order hold, as EDEM's couplings to
+RecurDyn and Adams pass forces). The equations, the torque strategies, the DC bus and the
+energy integrals are those of :func:`wheelloader.drivetrain.dynamics.simulate` (the same
+right-hand side); only the pile reaction differs: a held horizontal force [N] (regularised at
+standstill, so the pile never pushes the machine back) and a held downward force [N] on the
+bucket (the weight of the payload and the pile's vertical reaction), which shifts the axle
+loads.
 """
 
 from __future__ import annotations
-
-from collections.abc import Callable
 
 import numpy as np
 import pandas as pd
@@ -156,9 +154,8 @@ class VehicleStepper:
         self._phase_info = {"name": phase.name, "start_s": self.time, "terminated": False,
                             "target_insertion_m": target_insertion, "shovel": bool(insertion)}
 
-    def advance(self, duration: float) -> Callable[[np.ndarray], np.ndarray]:
-        """Advance by ``duration`` [s] against the held :attr:`reaction`; returns the dense
-        solution over the interval: a function of the run time [s] giving the position [m]."""
+    def advance(self, duration: float) -> None:
+        """Advance by ``duration`` [s] against the held :attr:`reaction`."""
         if self._model is None:
             raise InputError(field="phase", value=None, allowed="call begin(phase) before advance()")
         m = self._model
@@ -168,7 +165,7 @@ class VehicleStepper:
             self._phase_rows.append(m.evaluate(t0, self.y, full=True)[1])
         sol = solve_ivp(
             lambda t, yy: m.evaluate(t, yy), (t0, t1), self.y, method=_METHOD, rtol=self.rtol,
-            atol=self._atol, max_step=float(duration), dense_output=True, jac_sparsity=self._sparsity,
+            atol=self._atol, max_step=float(duration), jac_sparsity=self._sparsity,
         )
         if sol.status < 0 or not np.all(np.isfinite(sol.y[:, -1])):
             raise SimulationError(
@@ -181,8 +178,6 @@ class VehicleStepper:
         self._phase_states.append(self.y.copy())
         # recorded now: the reaction held over this interval is replaced before the next one
         self._phase_rows.append(m.evaluate(t1, self.y, full=True)[1])
-        start, dense = self._phase_start, sol.sol
-        return lambda t: dense(np.asarray(t, float) - start)[0]
 
     def _current(self) -> tuple[pd.DataFrame, dict] | None:
         if self._model is None or len(self._phase_times) < 2:

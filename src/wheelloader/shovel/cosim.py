@@ -21,8 +21,9 @@ bucket's path, whose error against the vehicle's (third order in h: well under a
 Default ``h`` = 10 ms (:data:`COUPLING_INTERVAL`): the bucket moves 6-19 mm at
 0.6-1.9 m/s (a fifth of a coarse particle), the force rises over ~1 s and is averaged over
 0.1 s, and the tyre's slip dynamics (wheel inertia over the traction curve's slope, tens of
-ms) are integrated inside the vehicle step, so the lag is a small share of every time scale;
-halving it is checked to change the peak force and the slip energy by under 2 %.
+ms) are integrated inside the vehicle step, so the explicit path and the held force are a small
+share of every time scale. Halving h changes the slip energy and the payload by well under
+2 %; the DEM's peak force moves by the 1.5-2.5 % of its own run-to-run scatter.
 
 The bucket is driven on its path whatever it meets (the DEM's bucket is kinematic), but the
 machine can press it down only up to its tipping load: a downward reaction larger than the
@@ -81,7 +82,7 @@ MAX_COUPLING_INTERVAL = 0.05
 #: below this speed [m/s] for :data:`STALL_TIME` the machine is held by the pile: the crowd starts
 STALL_SPEED = 0.02
 STALL_TIME = 1.0
-#: knots of the bucket path per interval (the vehicle's dense solution sampled at them)
+#: knots of the bucket path per interval (the predicted travel sampled at them)
 _KNOTS = 5
 
 
