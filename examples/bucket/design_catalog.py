@@ -55,8 +55,21 @@ CLASSES = {
     "9t": (9000, 31000, 5.4, 3.45, 3.75, "29.5R25", 0.025, "9 t class (LW900 type)"),
     "12t": (12000, 40000, 7.0, 3.75, 4.10, "35/65R33", 0.028, "12 t class (LW1200 type)"),
     "15t": (15000, 52000, 8.8, 4.00, 4.45, "40/65R39", 0.030, "15 t class (XC9150 type, distributed drive)"),
-    "35t": (35000, 135000, 20.0, 5.40, 6.00, "45/65R45", 0.045,
+    "35t": (35000, 129000, 20.0, 5.40, 6.00, "45/65R45", 0.045,
             "35 t class, XCMG XC9350 type electric distributed drive (public specs not found: designed)"),
+}
+# Empty-machine CoG behind the front axle, as a fraction of the wheelbase: 0.55 (45 % of the
+# empty weight on the front axle, the usual counterweighted loader). The 35 t machine is the
+# paper's (section 6), whose design rule pins it: with the load-proportional torque split the
+# front axle must carry ~50 % of the torque empty and 70-75 % with 35 t in the bucket, at the
+# first-gear pick-up; on this class's geometry (payload centroid 3.82 m ahead of the front
+# axle in the carry pose) that needs 0.45 (0.55: 41 % / 65 %).
+CG_BEHIND_FRONT_AXLE = {"35t": 0.45}
+PROVENANCE_35T = {
+    "vehicle.operating_weight": "designed: 35 t x 18 452 kg / 5 000 kg (LiuGong 856III operating mass / "
+                                "rated load, LiuGong product specifications) = 129 t",
+    "vehicle.cg": "designed: 0.45 wheelbase behind the front axle, from the paper's torque-split rule "
+                  "(50 % front empty, 70-75 % full load, section 6)",
 }
 SOURCES_5T = {
     "vehicle.rated_load": f"source: LiuGong 856 rated load 5000 kg ({REF})",
@@ -121,7 +134,7 @@ def build(name: str, provisional: bool = False) -> dict:
         "vehicle": {
             "rated_load": float(rated), "operating_weight": float(weight), "spec_capacity": cap,
             "wheelbase": wb, "tyre_size": tyre, "tyre_rolling_radius": r_tyre,
-            "cg": [round(-0.55 * wb, 3), round(1.6 * r_tyre, 3)],
+            "cg": [round(-CG_BEHIND_FRONT_AXLE.get(name, 0.55) * wb, 3), round(1.6 * r_tyre, 3)],
             "carry_hinge_height": round(0.9 * scale, 3),
             "breakout_rating": 160e3 if name == "5t" else None,
             "dump_clearance_rating": 3.10 if name == "5t" else None,
@@ -137,7 +150,8 @@ def build(name: str, provisional: bool = False) -> dict:
         data["vehicle"].pop("dump_clearance_rating")
     prov = {}
     for p in leaf_paths({k: data[k] for k in ("vehicle", "bucket", "linkage")}):
-        prov[p] = (SOURCES_5T.get(p, "designed") if name == "5t" else "designed")
+        prov[p] = (SOURCES_5T.get(p, "designed") if name == "5t"
+                   else PROVENANCE_35T.get(p, "designed") if name == "35t" else "designed")
     data["provenance"] = prov
     return data
 

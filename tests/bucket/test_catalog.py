@@ -40,7 +40,7 @@ def test_every_value_has_a_source_or_is_marked_designed(name):
             if value is None:
                 continue
             assert path in cfg.provenance, path
-            assert cfg.provenance[path] == "designed" or cfg.provenance[path].startswith("source:")
+            assert cfg.provenance[path] == "designed" or cfg.provenance[path].startswith(("designed:", "source:"))
 
 
 def test_paper_machine_figures_are_sourced():
@@ -49,7 +49,7 @@ def test_paper_machine_figures_are_sourced():
     prov = m.config.provenance
     assert prov["bucket.inner_width"].startswith("source:")
     assert prov["vehicle.breakout_rating"].startswith("source:")
-    assert all(v == "designed" for v in class_config("35t").provenance.values())
+    assert all(v.startswith("designed") for v in class_config("35t").provenance.values())
 
 
 @pytest.mark.parametrize("name", CLASS_NAMES)

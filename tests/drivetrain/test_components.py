@@ -86,7 +86,9 @@ def test_every_bundled_value_has_a_source_or_is_marked_designed(vehicle):
 
 
 def _write_modified(tmp_path: Path, **changes) -> Path:
-    data = yaml.safe_load(bundled_vehicle_path("35t").read_text())
+    """The bundled vehicle written out in full (every field given, no loader class), changed."""
+    data = load_vehicle("35t").model_dump(mode="json")
+    data["machine"] = None
     for key, value in changes.items():
         node = data
         *parents, leaf = key.split(".")
@@ -116,3 +118,56 @@ def test_bad_vehicle_files_give_one_clear_error(tmp_path, change, message):
     text = str(err.value)
     assert "\n" not in text and str(path) in text
     assert len(text) < 200 + len(str(path))  # the field and its value, not the whole vehicle
+
+
+def test_the_drivetrain_and_the_bucket_catalog_see_one_35t_machine():
+    """The bundled drivetrain is defined on the catalog's 35 t class: masses, wheelbase, centre
+    of gravity, tyre radius and the bucket's B and L1 are the class's own values, and the
+    payload sits at the bucket's heaped-load centroid in the carry pose."""
+    from wheelloader.bucket import load_class
+
+    machine = load_class("35t")
+    v = load_vehicle("35t")
+    assert v.machine == "35t"
+    assert v.empty_mass == machine.vehicle.operating_weight
+    assert v.rated_payload == machine.vehicle.rated_load
+    assert v.wheelbase == machine.vehicle.wheelbase
+    assert (-v.cog_behind_front_axle, v.cog_height) == tuple(machine.vehicle.cg)
+    assert v.tyre.rolling_radius == machine.vehicle.tyre_rolling_radius
+    assert (v.bucket_width, v.bucket_depth) == (machine.bucket_width, machine.bucket_depth)
+    pose = machine.linkage.solve(machine.carry_lift_stroke, machine.linkage.stroke_limits[1])
+    centroid = pose.bucket_point(machine.bucket.load_centroid)
+    assert (v.payload_ahead_of_front_axle, v.payload_height) == pytest.approx(tuple(centroid), abs=1e-12)
+    # the shovel point lies on the bucket, between its hinge pin and its cutting edge
+    dig = machine.linkage.solve(*machine.dig_strokes)
+    assert dig.hinge[0] < v.shovel_point_ahead_of_front_axle < dig.bucket_point(machine.bucket.cutting_edge)[0]
+
+
+def test_one_gravity_constant():
+    from wheelloader import constants
+    from wheelloader.bucket import linkage
+    from wheelloader.drivetrain import vehicle
+    from wheelloader.shovel.liggghts import LiggghtsCase
+
+    assert linkage.GRAVITY is constants.GRAVITY and vehicle.GRAVITY is constants.GRAVITY
+    assert LiggghtsCase.__dataclass_fields__["gravity"].default == (0.0, 0.0, -constants.GRAVITY)
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"wheelbase": 6.2}, "wheelbase = 6.2: contradicts machine '35t'"),
+    ({"tyre.rolling_radius": 1.5}, "tyre.rolling_radius = 1.5: contradicts machine '35t'"),
+    ({"machine": "36t"}, "machine = '36t': not a loader class"),
+])
+def test_a_vehicle_on_a_loader_class_refuses_figures_that_contradict_it(tmp_path, change, message):
+    data = yaml.safe_load(bundled_vehicle_path("35t").read_text())
+    for key, value in change.items():
+        node = data
+        *parents, leaf = key.split(".")
+        for p in parents:
+            node = node[p]
+        node[leaf] = value
+    path = tmp_path / "vehicle.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(InputError, match=message) as err:
+        load_vehicle(path)
+    assert "\n" not in str(err.value) and len(str(err.value)) < 250 + len(str(path))

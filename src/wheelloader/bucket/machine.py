@@ -60,8 +60,8 @@ class VehicleSpec(ConfigModel):
 
 
 def _provenance_word(text: str) -> str:
-    if not (text == "designed" or text.startswith("source:")):
-        raise ValueError("must be 'designed' or start with 'source:'")
+    if not (text == "designed" or text.startswith(("designed:", "source:"))):
+        raise ValueError("must be 'designed', 'designed: <how>' or 'source: <citation>'")
     return text
 
 
@@ -74,7 +74,7 @@ class MachineConfig(ConfigModel):
     bucket: BucketDesign
     linkage: LinkageDesign
     provenance: dict[str, Annotated[str, AfterValidator(_provenance_word)]] = Field(
-        default_factory=dict, description="field path -> 'source: ...' or 'designed'")
+        default_factory=dict, description="field path -> 'source: ...', 'designed' or 'designed: <how>'")
 
 
 @dataclass(frozen=True)
@@ -168,6 +168,18 @@ class Machine:
     def carry_lift_stroke(self) -> float:
         """Lift stroke [m] of the carry position (hinge pin at ``carry_hinge_height``)."""
         return self.linkage.lift_stroke_for_hinge_height(self.vehicle.carry_hinge_height)
+
+    @cached_property
+    def carry_payload_point(self) -> np.ndarray:
+        """(x, z) [m] of the heaped load's centroid in the carry position (hinge pin at
+        ``carry_hinge_height``, bucket racked fully back), machine frame."""
+        pose = self.linkage.solve(self.carry_lift_stroke, self._carry_rackback_stroke())
+        return np.asarray(pose.bucket_point(self.bucket.load_centroid), float)
+
+    @cached_property
+    def dig_cutting_edge(self) -> np.ndarray:
+        """(x, z) [m] of the cutting-edge tip in the dig pose (boom lowest, floor level)."""
+        return np.asarray(self.linkage.solve(*self.dig_strokes).bucket_point(self.bucket.cutting_edge), float)
 
     def floor_height(self, pose: Pose) -> float:
         """Height [m] of the lowest point of the outer floor (cutting-edge bottom) above ground."""

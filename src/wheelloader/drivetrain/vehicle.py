@@ -11,9 +11,11 @@ import math
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import yaml
-from pydantic import ValidationInfo, field_validator
+from pydantic import Field, ValidationError, ValidationInfo, field_validator, model_validator
+from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from ..config import ConfigModel, load_yaml, quantity, validate_mapping
 from ..constants import GRAVITY
@@ -30,10 +32,101 @@ __all__ = [
     "load_ground",
     "ground_names",
     "bundled_vehicle_path",
+    "machine_figures",
+    "MACHINE_FIELDS",
 ]
 
 _DATA = "drivetrain"
 _BUNDLED = {"35t": "ewl_35t.yaml"}
+
+
+MACHINE_FIELDS = (
+    "empty_mass", "rated_payload", "wheelbase", "cog_behind_front_axle", "cog_height",
+    "payload_ahead_of_front_axle", "payload_height", "shovel_point_ahead_of_front_axle",
+    "shovel_point_height", "bucket_width", "bucket_depth", "tyre.rolling_radius",
+)
+"""Vehicle fields that a loader class of the bucket catalog defines (see :func:`machine_figures`)."""
+
+SHOVEL_POINT_HEIGHT_FRACTION = 1.0 / 3.0
+"""Height of the insertion resistance's resultant above the bucket floor, as a fraction of the
+bucket's back-wall height: a passive wedge's pressure grows with depth, so its resultant lies
+at a third of the face height (Rankine's passive pressure, as in the wedge of McKyes & Ali
+1977)."""
+
+
+def machine_figures(machine: Any) -> dict[str, tuple[float, str]]:
+    """The vehicle fields (:data:`MACHINE_FIELDS`) of loader class ``machine`` (a
+    :class:`~wheelloader.bucket.Machine`), each with how it follows from the class:
+
+    masses from the class's operating weight and rated load [kg]; wheelbase, empty centre of
+    gravity and tyre rolling radius [m] as the class gives them; the payload at the heaped
+    load's centroid in the carry pose (hinge pin at the carry height, bucket racked back); the
+    shovel point at mid-floor of the bucket in the dig pose (where the material's weight and
+    the floor reaction act, F2 + F3 of the paper's section 4) and at
+    :data:`SHOVEL_POINT_HEIGHT_FRACTION` of the back-wall height; bucket width B and depth L1.
+    """
+    v = machine.vehicle
+    name = machine.name
+    payload = machine.carry_payload_point
+    edge = machine.dig_cutting_edge
+    design = machine.config.bucket
+    prov = machine.config.provenance
+
+    def given(path: str) -> str:
+        return f"{prov.get(path, 'designed')} (bucket catalog, class {name}: {path})"
+
+    def derived(how: str) -> str:
+        return f"designed: {how} (bucket catalog, class {name})"
+
+    return {
+        "empty_mass": (float(v.operating_weight), given("vehicle.operating_weight")),
+        "rated_payload": (float(v.rated_load), given("vehicle.rated_load")),
+        "wheelbase": (float(v.wheelbase), given("vehicle.wheelbase")),
+        "cog_behind_front_axle": (float(-v.cg[0]), given("vehicle.cg")),
+        "cog_height": (float(v.cg[1]), given("vehicle.cg")),
+        "payload_ahead_of_front_axle": (float(payload[0]), derived("heaped-load centroid in the carry pose")),
+        "payload_height": (float(payload[1]), derived("heaped-load centroid in the carry pose")),
+        "shovel_point_ahead_of_front_axle": (
+            float(edge[0] - 0.5 * design.floor_length),
+            derived(f"mid-floor of the bucket in the dig pose, cutting edge {edge[0]:.3f} m - L1/2")),
+        "shovel_point_height": (
+            float(max(edge[1], 0.0) + SHOVEL_POINT_HEIGHT_FRACTION * design.back_wall_height),
+            derived("a third of the back-wall height above the floor, the passive wedge's resultant")),
+        "bucket_width": (float(design.inner_width), given("bucket.inner_width")),
+        "bucket_depth": (float(design.floor_length), given("bucket.floor_length")),
+        "tyre.rolling_radius": (float(v.tyre_rolling_radius), given("vehicle.tyre_rolling_radius")),
+    }
+
+
+def _refuse(loc: tuple[str, ...], value: Any, message: str) -> None:
+    """A validation error located at ``loc`` (so the one-line message names the field)."""
+    error = PydanticCustomError("machine", message.replace("{", "{{").replace("}", "}}"))
+    raise ValidationError.from_exception_data(
+        "Vehicle", [InitErrorDetails(type=error, loc=loc, input=value)])
+
+
+def _with_machine(data: dict, figures: dict[str, tuple[float, str]], name: str) -> dict:
+    """``data`` with the class's figures filled in; a figure given with another value is refused."""
+    data = dict(data)
+    data["tyre"] = dict(data.get("tyre") or {})
+    sources = dict(data.get("sources") or {})
+    for path, (value, how) in figures.items():
+        head, _, leaf = path.rpartition(".")
+        where = data[head] if head else data
+        key = leaf
+        if key in where and where[key] is not None:
+            try:
+                ok = math.isclose(float(where[key]), value, rel_tol=1e-9, abs_tol=1e-12)
+            except (TypeError, ValueError):
+                ok = False
+            if not ok:
+                _refuse(tuple(path.split(".")), where[key],
+                        f"contradicts machine {name!r}, which defines it as {value:.6g}; leave it out")
+        where[key] = value
+        sources.setdefault(path, how)
+    sources.setdefault("machine", f"designed: the bucket catalog's {name} class gives masses and geometry")
+    data["sources"] = sources
+    return data
 
 
 class Vehicle(ConfigModel):
@@ -43,9 +136,16 @@ class Vehicle(ConfigModel):
     parameter path (e.g. ``"front_motor.peak_torque"``) to ``"source: ..."`` or
     ``"designed: ..."``. ``custom_grounds`` adds ground types (traction curve, rolling
     resistance, source) to the bundled ones; ``ground`` names the default.
+
+    ``machine`` names a loader class of the bucket catalog (``wheelloader.bucket``): the class
+    then defines the masses and the geometry (:data:`MACHINE_FIELDS`, :func:`machine_figures`),
+    so the shoveling simulation and the drivetrain see one machine; a file that gives one of
+    those fields with another value is refused. Without ``machine`` every field is given.
     """
 
     name: str
+    machine: str | None = Field(None, description="loader class of the bucket catalog that "
+                                                  "defines masses and geometry (e.g. '35t')")
     empty_mass: float = quantity(..., unit="kg", gt=0, le=1e6, description="operating mass without payload")
     rated_payload: float = quantity(..., unit="kg", gt=0, le=2e5, description="rated load in the bucket")
     wheelbase: float = quantity(..., unit="m", gt=0, le=20, description="front to rear axle")
@@ -81,6 +181,18 @@ class Vehicle(ConfigModel):
     custom_grounds: dict[str, Ground] = {}
     ground: str = "broken_rock"
     sources: dict[str, str] = {}
+
+    @model_validator(mode="before")
+    @classmethod
+    def _fill_from_machine(cls, data: Any) -> Any:
+        if not isinstance(data, dict) or data.get("machine") is None:
+            return data
+        from ..bucket.catalog import CLASS_NAMES, load_class
+
+        name = data["machine"]
+        if name not in CLASS_NAMES:
+            _refuse(("machine",), name, f"not a loader class of the catalog; allowed: {', '.join(CLASS_NAMES)}")
+        return _with_machine(data, machine_figures(load_class(name)), name)
 
     # Cross-field checks as field validators (earlier fields are in ``info.data``), so that an
     # error names the field and its value instead of printing the whole vehicle.

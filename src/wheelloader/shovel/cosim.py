@@ -101,9 +101,11 @@ def check_interval(interval: float, dt: float | None = None) -> float:
 
 
 def vehicle_for(machine: Any) -> Any:
-    """The drivetrain of loader class ``machine`` (a :class:`~wheelloader.bucket.Machine`);
-    InputError for a class without one."""
-    from ..drivetrain.vehicle import _BUNDLED, load_vehicle
+    """The drivetrain of loader class ``machine`` (a :class:`~wheelloader.bucket.Machine`): the
+    bundled vehicle defined on that class (its masses and geometry are the class's,
+    :func:`~wheelloader.drivetrain.vehicle.machine_figures`). InputError for a class without a
+    drivetrain, or a machine whose figures differ from the ones the drivetrain was defined on."""
+    from ..drivetrain.vehicle import _BUNDLED, load_vehicle, machine_figures
 
     if machine.name not in _BUNDLED:
         raise InputError(
@@ -111,7 +113,16 @@ def vehicle_for(machine: Any) -> Any:
             value=machine.name,
             allowed=f"a class with a drivetrain definition: {', '.join(sorted(_BUNDLED))}",
         )
-    return load_vehicle(machine.name)
+    vehicle = load_vehicle(machine.name)
+    for path, (value, _) in machine_figures(machine).items():
+        have = vehicle
+        for part in path.split("."):
+            have = getattr(have, part)
+        if vehicle.machine != machine.name or not math.isclose(have, value, rel_tol=1e-9, abs_tol=1e-12):
+            raise InputError(field=path, value=value, source=f"machine {machine.name}",
+                             allowed=f"the drivetrain of {machine.name} is defined on the catalog class "
+                                     f"({vehicle.machine}: {have:.6g}); use that machine")
+    return vehicle
 
 
 class S1Command:
@@ -520,11 +531,11 @@ def coupled_pass(
 FIXED_FRONT_SHARE = 0.75
 
 
-def run_key(material: Any, machine: str, pile_spec: Any, strategy: str, interval: float,
+def run_key(material: Any, machine: Any, vehicle: Any, pile_spec: Any, strategy: str, interval: float,
             approach_speed: float, front_share: float | None = None) -> str:
-    """Hash [hex] of everything a coupled pass depends on (the material, class, pile, strategy,
-    interval, approach speed and the engine and shovel code): a stored pass is reused only
-    under the same key."""
+    """Hash [hex] of everything a coupled pass depends on (the material, the machine and its
+    drivetrain, the pile, strategy, interval, approach speed and the engine and shovel code): a
+    stored pass is reused only under the same key."""
     import hashlib
     import json
 
@@ -532,7 +543,9 @@ def run_key(material: Any, machine: str, pile_spec: Any, strategy: str, interval
 
     data = {
         "material": material.model_dump(mode="json", exclude={"description"}),
-        "machine": machine, "pile": pile_spec.model_dump(mode="json"), "strategy": strategy,
+        "machine": machine.config.model_dump(mode="json", exclude={"description", "provenance"}),
+        "vehicle": vehicle.model_dump(mode="json", exclude={"name", "sources"}),
+        "pile": pile_spec.model_dump(mode="json"), "strategy": strategy,
         "interval": float(interval), "approach_speed": float(approach_speed), "code": code_version(),
     }
     if front_share is not None:
@@ -581,7 +594,7 @@ def run_strategies(
     results = []
     for name in strategies:
         share = front_share if name == "fixed" else None
-        key = run_key(material, machine.name, spec, name, interval, approach_speed, share)
+        key = run_key(material, machine, vehicle, spec, name, interval, approach_speed, share)
         stored = _load_pass(out / name, key)
         if stored is None:
             if pile is None:

@@ -73,6 +73,7 @@ from typing import Any
 
 import numpy as np
 
+from wheelloader.constants import GRAVITY
 from wheelloader.dem.motion import normalize_quaternions, quaternion_to_matrix
 from wheelloader.errors import InputError, SimulationError
 
@@ -211,7 +212,7 @@ class LiggghtsCase:
     reference_point: Any
     dt: float
     sample_interval: float
-    gravity: Any = (0.0, 0.0, -9.81)
+    gravity: Any = (0.0, 0.0, -GRAVITY)
     skin: float | None = None
     thermo_every: int = 1000
     back_wall_x: float | None = None

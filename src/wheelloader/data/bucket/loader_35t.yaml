@@ -7,13 +7,13 @@ description: '35 t class, XCMG XC9350 type electric distributed drive (public sp
   not found: designed)'
 vehicle:
   rated_load: 35000.0
-  operating_weight: 135000.0
+  operating_weight: 129000.0
   spec_capacity: 20.0
   wheelbase: 6.0
   tyre_size: 45/65R45
   tyre_rolling_radius: 1.435
   cg:
-  - -3.3
+  - -2.7
   - 2.296
   carry_hinge_height: 1.688
 bucket:
@@ -81,12 +81,14 @@ linkage:
   link_mass: 396.1
 provenance:
   vehicle.rated_load: designed
-  vehicle.operating_weight: designed
+  vehicle.operating_weight: 'designed: 35 t x 18 452 kg / 5 000 kg (LiuGong 856III
+    operating mass / rated load, LiuGong product specifications) = 129 t'
   vehicle.spec_capacity: designed
   vehicle.wheelbase: designed
   vehicle.tyre_size: designed
   vehicle.tyre_rolling_radius: designed
-  vehicle.cg: designed
+  vehicle.cg: 'designed: 0.45 wheelbase behind the front axle, from the paper''s torque-split
+    rule (50 % front empty, 70-75 % full load, section 6)'
   vehicle.carry_hinge_height: designed
   bucket.inner_width: designed
   bucket.floor_length: designed
