@@ -8,30 +8,95 @@ Conventions for every config model:
 * load files with :func:`load_yaml`, which turns any validation failure into an
   :class:`~wheelloader.errors.InputError` naming the file, field path, value and
   allowed range.
+
+Every YAML file a user gives is read by :func:`read_yaml`, a ``yaml.SafeLoader``
+that also refuses duplicate mapping keys (naming the key and its line), names a
+tag outside plain YAML (``!!python/...``) as a forbidden tag, and bounds the
+size of the document after alias expansion (a "billion laughs" file fails at
+once, before anything is built from it). Numeric fields are strict: a boolean
+or a quoted number is refused, as are NaN, infinities and magnitudes above
+:data:`PLAUSIBLE_MAGNITUDE` (SI units).
 """
 
 from __future__ import annotations
 
 import math
+import numbers
+import re
+import types
+import typing
 from pathlib import Path
 from typing import Any, TypeVar
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator
 
-from .errors import InputError
+from .errors import InputError, short_repr
 from .validation import interval_text
 
-__all__ = ["ConfigModel", "quantity", "load_yaml", "validate_mapping", "format_validation_error",
-           "dump_yaml"]
+__all__ = ["ConfigModel", "quantity", "load_yaml", "read_yaml", "parse_yaml", "validate_mapping",
+           "format_validation_error", "dump_yaml", "PLAUSIBLE_MAGNITUDE", "MAX_YAML_NODES",
+           "MAX_YAML_BYTES"]
 
 M = TypeVar("M", bound=BaseModel)
 
+#: largest magnitude of any physical number in a config file (SI units): above every real
+#: modulus (steel 2e11 Pa), force or mass of a loader, so only typing errors such as 1e300 fail
+PLAUSIBLE_MAGNITUDE = 1e13
+#: most YAML nodes a file may hold once its aliases are expanded (config files have hundreds)
+MAX_YAML_NODES = 100_000
+#: largest YAML file read [bytes]
+MAX_YAML_BYTES = 4 * 1024 * 1024
+
+
+def _numeric_kind(annotation: Any) -> str | None:
+    """``"scalar"`` for float/int (optionally ``| None``), ``"sequence"`` for a list or tuple of
+    them, else None (booleans, text, models and unions with text are not numeric)."""
+    if annotation in (float, int):
+        return "scalar"
+    origin = typing.get_origin(annotation)
+    args = [a for a in typing.get_args(annotation) if a is not type(None) and a is not Ellipsis]
+    if origin in (typing.Union, types.UnionType):
+        kinds = {_numeric_kind(a) for a in args}
+        return kinds.pop() if len(kinds) == 1 else None
+    if origin in (list, tuple) and args and all(a in (float, int) for a in args):
+        return "sequence"
+    return None
+
+
+def _check_number(value: Any) -> None:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        what = "a boolean" if isinstance(value, bool) else f"a {type(value).__name__}"
+        raise ValueError(f"expected a number, got {what}")
+    if not math.isfinite(value):
+        raise ValueError("expected a finite number")
+    if abs(value) > PLAUSIBLE_MAGNITUDE:
+        raise ValueError(f"implausibly large (beyond {PLAUSIBLE_MAGNITUDE:g} in SI units)")
+
 
 class ConfigModel(BaseModel):
-    """Base of all config models: extra keys forbidden, values validated on assignment."""
+    """Base of all config models: extra keys forbidden, values validated on assignment.
+
+    Numeric fields (``float``, ``int``, optional or in a list) are strict: booleans and text
+    (YAML ``true``, ``'3200'``) are refused, and so are NaN, infinities and magnitudes above
+    :data:`PLAUSIBLE_MAGNITUDE`; an int is accepted where a float belongs.
+    """
 
     model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=False)
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _strict_numbers(cls, value: Any, info: ValidationInfo) -> Any:
+        field = cls.model_fields.get(info.field_name or "")
+        if field is None or value is None:
+            return value
+        kind = _numeric_kind(field.annotation)
+        if kind == "scalar":
+            _check_number(value)
+        elif kind == "sequence" and isinstance(value, (list, tuple)):
+            for item in value:
+                _check_number(item)
+        return value
 
 
 def quantity(
@@ -100,7 +165,7 @@ def format_validation_error(
     errors = exc.errors()
     first = errors[0]
     path = _field_path(tuple(first.get("loc", ())))
-    reason = first.get("msg", "invalid")
+    reason = str(first.get("msg", "invalid")).removeprefix("Value error, ")
     where = f"{source}: " if source else ""
     if first.get("type") == "missing":
         text = f"{where}{path} is required"
@@ -108,7 +173,7 @@ def format_validation_error(
         value = first.get("input")
         if isinstance(value, float) and not math.isfinite(value):
             value = str(value)
-        text = f"{where}{path} = {value!r}: {reason}"
+        text = f"{where}{path} = {short_repr(value)}: {reason}"
     allowed = _allowed_for(model, tuple(first.get("loc", ())))
     if allowed and first.get("type") != "extra_forbidden":
         text += f" ({allowed})"
@@ -127,25 +192,131 @@ def validate_mapping(model: type[M], data: Any, source: str | None = None) -> M:
         raise InputError(format_validation_error(exc, source, model)) from None
 
 
-def load_yaml(path: str | Path, model: type[M]) -> M:
-    """Read a YAML file and validate it against ``model``.
+class _SafeLoader(yaml.SafeLoader):
+    """``yaml.SafeLoader`` that refuses duplicate keys in a mapping (the last would win)."""
 
-    Raises InputError for a missing file, a YAML syntax error (with its line) or
-    any field that fails validation.
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue
+            key = self.construct_object(key_node, deep=True)
+            try:
+                first = seen.get(key)
+            except TypeError:
+                continue  # unhashable: SafeConstructor reports it
+            line = key_node.start_mark.line + 1
+            if first is not None:
+                raise _YamlRefused(f"duplicate key {short_repr(key)} at line {line} (first at line "
+                                   f"{first}); each key may appear once in a mapping")
+            seen[key] = line
+        return super().construct_mapping(node, deep=deep)
+
+
+# YAML 1.2 floats: PyYAML resolves YAML 1.1, where ``1.0e7`` or ``1e7`` (no exponent sign) is
+# text; unquoted they are numbers here, so the strict number check can refuse real text
+_SafeLoader.yaml_implicit_resolvers = {k: list(v) for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_SafeLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
+
+
+class _YamlRefused(Exception):
+    """A YAML document refused before or while it is built (the message says why)."""
+
+
+_PLAIN_TAGS = frozenset(_SafeLoader.yaml_constructors) - {None}
+
+
+def _tag_text(tag: str) -> str:
+    return "!!" + tag[len("tag:yaml.org,2002:"):] if tag.startswith("tag:yaml.org,2002:") else tag
+
+
+def _check_nodes(root: yaml.Node) -> None:
+    """Refuse tags outside plain YAML, recursive aliases and documents that expand (through
+    aliases) to more than :data:`MAX_YAML_NODES` nodes; linear in the file's size."""
+    size: dict[int, int] = {}
+    active: set[int] = set()
+
+    def visit(node: yaml.Node, depth: int) -> int:
+        key = id(node)
+        if key in size:
+            return size[key]
+        if key in active:
+            raise _YamlRefused(f"recursive alias at line {node.start_mark.line + 1}")
+        if depth > 200:
+            raise _YamlRefused("nested more than 200 levels deep")
+        if node.tag not in _PLAIN_TAGS:
+            raise _YamlRefused(f"forbidden tag {_tag_text(node.tag)} at line {node.start_mark.line + 1} "
+                               "(only plain YAML: mappings, lists, text, numbers, booleans)")
+        active.add(key)
+        total = 1
+        if isinstance(node, yaml.SequenceNode):
+            total += sum(visit(child, depth + 1) for child in node.value)
+        elif isinstance(node, yaml.MappingNode):
+            total += sum(visit(k, depth + 1) + visit(v, depth + 1) for k, v in node.value)
+        active.discard(key)
+        if total > MAX_YAML_NODES:
+            raise _YamlRefused(f"expands to more than {MAX_YAML_NODES} values through its aliases "
+                               f"(at line {node.start_mark.line + 1}); write the values out instead")
+        size[key] = total
+        return total
+
+    visit(root, 0)
+
+
+def parse_yaml(text: str, source: str) -> Any:
+    """Parse YAML text with the package's safe loader (see the module doc); InputError naming
+    ``source`` for a syntax error, a duplicate key, a forbidden tag or an alias bomb."""
+    loader = _SafeLoader(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        _check_nodes(node)
+        return loader.construct_document(node)
+    except _YamlRefused as exc:
+        raise InputError(f"{source}: {exc}") from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line = f" at line {mark.line + 1}" if mark is not None else ""
+        raise InputError(f"{source}: not valid YAML{line}") from None
+    except RecursionError:
+        raise InputError(f"{source}: nested too deeply to be a config file") from None
+    finally:
+        loader.dispose()
+
+
+def read_yaml(path: str | Path) -> Any:
+    """Read a YAML file with the package's safe loader (plain data: dicts, lists, str, numbers).
+
+    Raises InputError for a missing or unreadable file, one over :data:`MAX_YAML_BYTES`, a
+    syntax error (with its line), a duplicate key, a forbidden tag or an alias bomb.
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        if path.stat().st_size > MAX_YAML_BYTES:
+            raise InputError(f"{path}: file is {path.stat().st_size} bytes, a config file may have at "
+                             f"most {MAX_YAML_BYTES}")
+        text = path.read_text(encoding="utf-8-sig")
     except FileNotFoundError:
         raise InputError(f"{path}: file not found") from None
     except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
         raise InputError(f"{path}: cannot read ({exc.__class__.__name__})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = f" at line {mark.line + 1}" if mark is not None else ""
-        raise InputError(f"{path}: not valid YAML{line}") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read ({exc.strerror or exc.__class__.__name__})") from None
+    return parse_yaml(text, str(path))
+
+
+def load_yaml(path: str | Path, model: type[M]) -> M:
+    """Read a YAML file (:func:`read_yaml`) and validate it against ``model``.
+
+    Raises InputError for a missing file, a YAML syntax error (with its line), a refused
+    document (:func:`read_yaml`) or any field that fails validation.
+    """
+    data = read_yaml(path)
     if data is None:
         raise InputError(f"{path}: file is empty")
     return validate_mapping(model, data, str(path))

@@ -10,7 +10,22 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["InputError", "SimulationError", "describe_bad_value"]
+__all__ = ["InputError", "SimulationError", "describe_bad_value", "short_repr", "MAX_VALUE_CHARS"]
+
+#: longest value shown in an error message (characters); a value is never printed whole, so a
+#: huge or hostile input cannot flood the terminal
+MAX_VALUE_CHARS = 80
+
+
+def short_repr(value: Any, limit: int = MAX_VALUE_CHARS) -> str:
+    """``repr(value)`` cut to ``limit`` characters (``...`` and the full length appended)."""
+    try:
+        text = repr(value)
+    except Exception:  # a hostile __repr__
+        text = f"<{type(value).__name__}>"
+    if len(text) > limit:
+        text = f"{text[:limit]}... ({len(text)} characters)"
+    return text.replace("\n", " ")
 
 
 def describe_bad_value(
@@ -25,7 +40,7 @@ def describe_bad_value(
         where += ": "
     elif row is not None:
         where = f"row {row}: "
-    return f"{where}{field} = {value!r} is not allowed; {allowed}"
+    return f"{where}{field} = {short_repr(value)} is not allowed; {allowed}"
 
 
 class InputError(ValueError):

@@ -40,7 +40,7 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from ..config import ConfigModel, load_yaml, quantity
+from ..config import ConfigModel, quantity, read_yaml, validate_mapping
 from ..errors import InputError
 from ..results import Result
 
@@ -126,18 +126,13 @@ class PileSpec(ConfigModel):
 
 def load_pile_spec(path: str | Path) -> PileSpec:
     """Read a pile YAML (the fields of :class:`PileSpec` at top level or under ``pile:``)."""
-    import yaml
-
     path = Path(path)
-    try:
-        raw = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        raise InputError(f"{path}: cannot read the pile file ({type(exc).__name__})") from None
+    raw = read_yaml(path)
+    if raw is None:
+        raise InputError(f"{path}: file is empty")
     if isinstance(raw, dict) and set(raw) == {"pile"}:
-        from ..config import validate_mapping
-
-        return validate_mapping(PileSpec, raw["pile"], source=str(path))
-    return load_yaml(path, PileSpec)
+        raw = raw["pile"]
+    return validate_mapping(PileSpec, raw, source=str(path))
 
 
 def material_for_scale(material: Any, scale: float) -> Any:
