@@ -5,7 +5,11 @@ required or optional, text or number). :func:`read_csv` returns the columns as
 numpy arrays (text columns as lists of str) and raises
 :class:`~wheelloader.errors.InputError` for an empty file, a missing column, a
 non-numeric or non-finite cell, or a value out of range, naming the file, the
-row number (1-based data rows, header excluded) and the column.
+row number (1-based data rows, header excluded) and the column. It is the one CSV
+reader of the package: a UTF-8 byte-order mark (as Excel writes it) is stripped,
+a header naming a column twice is refused, rows keyed by ``key`` columns may not
+repeat (a duplicate or a conflicting row is refused, naming both rows), and columns
+that exclude each other (``exclusive``) may not both be present.
 """
 
 from __future__ import annotations
@@ -18,10 +22,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
+from .errors import InputError, short_repr
 from .validation import bounds_text, in_range
 
-__all__ = ["Column", "read_csv"]
+__all__ = ["Column", "read_csv", "csv_header", "MAX_CSV_BYTES"]
+
+#: largest CSV file read [bytes] (measurement tables are kilobytes; a time series megabytes)
+MAX_CSV_BYTES = 256 * 1024 * 1024
 
 
 @dataclass(frozen=True)
@@ -49,43 +56,96 @@ class Column:
         return in_range(value, gt=self.gt, ge=self.ge, lt=self.lt, le=self.le)
 
 
+def _lines(path: Path) -> list[str]:
+    """The data lines of ``path`` (BOM stripped; blank and ``#`` comment lines dropped)."""
+    src = str(path)
+    try:
+        size = path.stat().st_size
+        if size > MAX_CSV_BYTES:
+            raise InputError(f"{src}: file is {size} bytes, at most {MAX_CSV_BYTES} are read")
+        with path.open(newline="", encoding="utf-8-sig") as fh:
+            return [ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")]
+    except FileNotFoundError:
+        raise InputError(f"{src}: file not found") from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
+        raise InputError(f"{src}: cannot read ({exc.__class__.__name__})") from None
+    except csv.Error as exc:
+        raise InputError(f"{src}: not a CSV file ({exc})") from None
+    except OSError as exc:
+        raise InputError(f"{src}: cannot read ({exc.strerror or exc.__class__.__name__})") from None
+
+
+def csv_header(path: str | Path) -> list[str]:
+    """The column names of a CSV file as :func:`read_csv` reads them (stripped, BOM removed)."""
+    lines = _lines(Path(path))
+    return [h.strip() for h in next(csv.reader(lines[:1]))] if lines else []
+
+
 def read_csv(
     path: str | Path,
     columns: Sequence[Column],
     *,
     increasing: str | None = None,
     min_rows: int = 1,
+    key: Sequence[str] = (),
+    exclusive: Sequence[tuple[str, str]] = (),
 ) -> dict[str, np.ndarray | list[str]]:
     """Read ``path`` and validate it against ``columns`` (values in each column's SI unit).
 
     ``increasing`` names a numeric column that must be strictly increasing (a
     time or distance axis). Lines starting with ``#`` are comments. Optional
-    columns that are absent, or empty in a row, come back as NaN.
+    columns that are absent, or empty in a row, come back as NaN. ``key`` names
+    the columns that identify a row (a loader's name): two rows with the same key
+    are refused, whether they repeat or contradict each other. Each pair in
+    ``exclusive`` names two columns of which at most one may be given.
     Returns a dict column name -> array (float64) or list of str.
     """
     path = Path(path)
     src = str(path)
-    try:
-        with path.open(newline="", encoding="utf-8") as fh:
-            lines = [ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")]
-    except FileNotFoundError:
-        raise InputError(f"{src}: file not found") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
-        raise InputError(f"{src}: cannot read ({exc.__class__.__name__})") from None
+    lines = _lines(path)
     if not lines:
         raise InputError(f"{src}: file is empty (expected a header row and data rows)")
     reader = csv.reader(lines)
-    header = [h.strip() for h in next(reader)]
+    try:
+        header = [h.strip() for h in next(reader)]
+    except csv.Error as exc:
+        raise InputError(f"{src}: not a CSV file ({exc})") from None
+    repeated = sorted({h for h in header if header.count(h) > 1})
+    if repeated:
+        raise InputError(field="header", value=", ".join(repeated), source=src,
+                         allowed="each column named once (this name is repeated)")
+    for a, b in exclusive:
+        if a in header and b in header:
+            raise InputError(field=f"{a}/{b}", value="both columns", source=src,
+                             allowed=f"give {a} or {b}, not both")
     for col in columns:
         if col.required and col.name not in header:
             raise InputError(
-                f"{src}: missing column '{col.name}' (columns present: {', '.join(header)})"
+                f"{src}: missing column '{col.name}' (columns present: {short_repr(', '.join(header), 200)})"
             )
     index = {name: i for i, name in enumerate(header)}
     out: dict[str, list] = {c.name: [] for c in columns}
     n_rows = 0
-    for row_no, row in enumerate(reader, start=1):
+    keys: dict[tuple[str, ...], tuple[int, list[str]]] = {}
+    rows = enumerate(reader, start=1)
+    while True:
+        try:
+            row_no, row = next(rows)
+        except StopIteration:
+            break
+        except csv.Error as exc:
+            raise InputError(f"{src}, row {n_rows + 1}: not valid CSV ({exc})") from None
         n_rows += 1
+        if key and len(row) == len(header):
+            ident = tuple(row[index[k]].strip() for k in key if k in index)
+            if ident in keys:
+                first, other = keys[ident]
+                same = [c.strip() for c in other] == [c.strip() for c in row]
+                raise InputError(
+                    field="/".join(key), value=ident[0] if len(ident) == 1 else ident, source=src,
+                    row=row_no, allowed=f"one row per {'/'.join(key)} (row {first} has the same "
+                    + ("values: a duplicate)" if same else "key with different values: a conflict)"))
+            keys[ident] = (row_no, row)
         if len(row) != len(header):
             raise InputError(
                 f"{src}, row {row_no}: has {len(row)} fields, the header has {len(header)}"

@@ -115,6 +115,14 @@ def test_motion_replays_in_the_dem_prescribed_motion():
 
 def test_missing_travel_and_speed_is_rejected_with_row(tmp_path):
     path = tmp_path / "s.csv"
-    path.write_text("time_s,lift_stroke_m,tilt_stroke_m,travel_m,speed_mps\n0,0,0.3,0,1\n1,0,0.3,,\n")
+    path.write_text("time_s,lift_stroke_m,tilt_stroke_m,travel_m\n0,0,0.3,0\n1,0,0.3,\n")
     with pytest.raises(InputError, match="row 2.*travel_m/speed_mps"):
+        read_strokes(path)
+
+
+def test_travel_and_speed_together_are_refused(tmp_path):
+    # both columns given: which one drives the bucket would be a guess, so neither is taken
+    path = tmp_path / "s.csv"
+    path.write_text("time_s,lift_stroke_m,tilt_stroke_m,travel_m,speed_mps\n0,0,0.3,0,1\n1,0,0.3,1,1\n")
+    with pytest.raises(InputError, match="give travel_m or speed_mps, not both"):
         read_strokes(path)

@@ -53,7 +53,7 @@ def read_strokes(path: str | Path) -> dict[str, np.ndarray]:
     cols = [Column("time_s", "s", ge=0), Column("lift_stroke_m", "m", ge=0),
             Column("tilt_stroke_m", "m", ge=0), Column("travel_m", "m", required=False),
             Column("speed_mps", "m/s", required=False, ge=-20, le=20)]
-    data = read_csv(path, cols, increasing="time_s")
+    data = read_csv(path, cols, increasing="time_s", exclusive=[("travel_m", "speed_mps")])
     t = np.asarray(data["time_s"])
     travel, speed = np.asarray(data["travel_m"]), np.asarray(data["speed_mps"])
     if not np.all(np.isfinite(travel)):

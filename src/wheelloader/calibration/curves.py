@@ -50,10 +50,7 @@ coincides with the peak shovel force". :func:`curve_features` returns, per cylin
 
 from __future__ import annotations
 
-import codecs
-import csv
 import math
-import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -66,7 +63,7 @@ from ..errors import InputError
 from ..results import Result
 from ..shovel.measure import smooth
 from ..shovel.path import Trajectory
-from ..tables import Column, read_csv
+from ..tables import Column, csv_header, read_csv
 from ..validation import check_range
 
 __all__ = [
@@ -236,34 +233,8 @@ def _check_same_grid(src_a: str, t_a: np.ndarray, src_b: str, t_b: np.ndarray) -
 
 def _read_table(path: Path) -> tuple[dict[str, np.ndarray], list[str]]:
     """read_csv of one curve file (a UTF-8 byte-order mark stripped) and its header names."""
-    src = str(path)
-    try:
-        raw: bytes | None = path.read_bytes()
-    except OSError:
-        raw = None  # read_csv reports it (not found, a directory, no permission)
-    if raw is None:
-        read_csv(path, _COLUMNS, increasing="time_s")  # raises its message (not found, ...)
-        raise InputError(f"{src}: cannot read the file")
-    if not raw.startswith(codecs.BOM_UTF8):
-        data = read_csv(path, _COLUMNS, increasing="time_s")
-        text = raw.decode("utf-8")
-    else:
-        raw = raw[len(codecs.BOM_UTF8):]
-        with tempfile.TemporaryDirectory() as tmp:
-            copy = Path(tmp) / path.name
-            copy.write_bytes(raw)
-            try:
-                data = read_csv(copy, _COLUMNS, increasing="time_s")
-            except InputError as exc:
-                raise InputError(str(exc).replace(str(copy), src), field=exc.field, value=exc.value,
-                                 allowed=exc.allowed, source=src, row=exc.row) from None
-        text = raw.decode("utf-8")
-    header: list[str] = []
-    for line in text.splitlines():
-        if line.strip() and not line.lstrip().startswith("#"):
-            header = [h.strip() for h in next(csv.reader([line]))]
-            break
-    return {k: np.asarray(v, dtype=float) for k, v in data.items()}, header
+    data = read_csv(path, _COLUMNS, increasing="time_s")
+    return {k: np.asarray(v, dtype=float) for k, v in data.items()}, csv_header(path)
 
 
 def _given(data: dict[str, np.ndarray], header: list[str], name: str) -> bool:

@@ -22,8 +22,9 @@ MEASUREMENT_COLUMNS = [
 
 def read_measurements(path: str | Path) -> list[Measurement]:
     """Read a CSV with columns ``loader, shovel_force_kN, bucket_width_m, bucket_depth_m``
-    and optional ``insertion_depth_m``; forces are converted to newtons."""
-    table = read_csv(path, MEASUREMENT_COLUMNS)
+    and optional ``insertion_depth_m``; forces are converted to newtons. Each loader appears
+    once (a repeated or conflicting row is refused)."""
+    table = read_csv(path, MEASUREMENT_COLUMNS, key=("loader",))
     out = []
     for i, name in enumerate(table["loader"]):
         depth = float(table["insertion_depth_m"][i])
