@@ -9,8 +9,12 @@ kW, degrees) here and in the reports only.
 
 from __future__ import annotations
 
+import functools
+import inspect
+import math
 import sys
 from pathlib import Path
+from typing import Any
 
 import click
 import typer
@@ -18,6 +22,7 @@ from typer.core import TyperGroup
 
 from . import __version__
 from .commands import bucket, calibrate, dem, empirical, power, shovel
+from .config import PLAUSIBLE_MAGNITUDE
 from .errors import InputError, SimulationError
 
 # (command name, command module, one-line help); explicit imports, so a broken module fails loudly
@@ -47,6 +52,7 @@ class _UserErrorGroup(TyperGroup):
 
 app = typer.Typer(
     cls=_UserErrorGroup,
+    rich_markup_mode=None,
     help="wheelloader: calibrate a bulk material, predict the shovel force, match the electric drivetrain.",
     no_args_is_help=True,
     pretty_exceptions_enable=False,
@@ -76,16 +82,67 @@ def demo(
     quick: bool = typer.Option(False, "--quick", help="Smallest sizes (for tests)."),
 ) -> None:
     """Run the main job on built-in defaults and write the report under OUT."""
+    from .outputs import check_output_dir
     from .report.demo import run_demo
 
-    summary = run_demo(out, quick=quick)
+    summary = run_demo(check_output_dir(out, "--out"), quick=quick)
     for line in summary.lines():
         typer.echo(line)
 
 
+def _option_names(callback: Any) -> dict[str, str]:
+    """Parameter name -> the option as typed (``--start-x``), from typer's declarations."""
+    names: dict[str, str] = {}
+    for name, param in inspect.signature(callback).parameters.items():
+        infos = [param.default] + list(getattr(param.annotation, "__metadata__", ()))
+        for info in infos:
+            decls = [d for d in getattr(info, "param_decls", None) or () if d.startswith("--")]
+            if decls:
+                names[name] = decls[0].split("/")[0]
+                break
+        else:
+            is_argument = any(isinstance(i, typer.models.ArgumentInfo) for i in infos)
+            names[name] = name.upper() if is_argument else "--" + name.replace("_", "-")
+    return names
+
+
+def _check_numbers(kwargs: dict[str, Any], names: dict[str, str]) -> None:
+    """Refuse a non-finite or absurdly large number in any option or argument of the command
+    being run (click parses ``nan`` and ``inf`` as floats), naming the option as typed."""
+    for key, value in kwargs.items():
+        values = value if isinstance(value, (list, tuple)) else [value]
+        for v in values:
+            if isinstance(v, float) and not (math.isfinite(v) and abs(v) <= PLAUSIBLE_MAGNITUDE):
+                raise InputError(field=names.get(key, key), value=v, allowed=(
+                    "a finite number" if not math.isfinite(v)
+                    else f"a magnitude of at most {PLAUSIBLE_MAGNITUDE:g}"))
+
+
+def _guard_numbers(group: typer.Typer) -> None:
+    """Wrap every command callback of ``group`` with :func:`_check_numbers` (one check for all
+    numeric options, made before the command does any work)."""
+    for info in group.registered_commands:
+        callback = info.callback
+        if callback is None or getattr(callback, "_numbers_guarded", False):
+            continue
+        names = _option_names(callback)
+
+        def guarded(*args: Any, __callback: Any = callback, __names: Any = names, **kwargs: Any) -> Any:
+            _check_numbers(kwargs, __names)
+            return __callback(*args, **kwargs)
+
+        functools.update_wrapper(guarded, callback)
+        guarded._numbers_guarded = True  # type: ignore[attr-defined]
+        info.callback = guarded
+
+
 def _mount_groups() -> None:
     for name, module, help_text in COMMAND_GROUPS:
-        app.add_typer(module.app, name=name, help=help_text)  # type: ignore[attr-defined]
+        group = module.app  # type: ignore[attr-defined]
+        group.rich_markup_mode = None  # help text is plain: units such as [m] are not rich markup
+        _guard_numbers(group)
+        app.add_typer(group, name=name, help=help_text)
+    _guard_numbers(app)
 
 
 _mount_groups()

@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from ..config import validate_mapping
 from ..errors import InputError
 from .lab import LabObjects, ReposeRun, rest_speed, split_keywords
 from .material import BulkMaterial, ReposeTestSpec
@@ -248,9 +249,12 @@ def run_repose_from_config(
     n = int(replicates or cfg.repose_test.replicates)
     if n < 1:
         raise InputError(field="replicates", value=replicates, allowed=">= 1 realization")
-    spec = cfg.repose_test.model_copy(
-        update={"count": int(count or cfg.repose_test.count), "method": method or cfg.repose_test.method}
-    )
+    # validated like the file's own values (0 is a count, not "use the file's")
+    spec = validate_mapping(type(cfg.repose_test), {
+        **cfg.repose_test.model_dump(),
+        "count": cfg.repose_test.count if count is None else count,
+        "method": cfg.repose_test.method if method is None else method,
+    }, source="options --count/--method")
     runs = [
         repose_test(
             LabObjects.from_config(cfg),

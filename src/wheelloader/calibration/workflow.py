@@ -118,8 +118,16 @@ def check_calibration_request(
         make_targets({"bulk_density_kg_m3": bulk_density})
     if pedestal_angle is not None:
         make_targets({"pedestal_angle_deg": pedestal_angle})
-    if count is not None and count < 50:
-        raise InputError(field="--count", value=count, allowed=">= 50 particles")
+    check_count(count)
+
+
+def check_count(count: int | None) -> None:
+    """InputError unless ``count`` (particles per repose test) is None (the file's) or in the
+    range of a material file's ``repose_test.count``, [50, 200000]."""
+    from ..errors import InputError
+
+    if count is not None and not 50 <= count <= 200_000:
+        raise InputError(field="--count", value=count, allowed="50 to 200000 particles per repose test")
 
 
 def calibrate_bulk_material(
@@ -226,6 +234,7 @@ def screen_material(
     from .repose import repose_simulation
     from .sweeps import Job, ResultStore, run_sweep
 
+    check_count(count)
     out_dir = Path(out_dir)
     design = screening_design(cfg.factor_values(), kind=kind, center_points=center_points)
     fixed: dict[str, Any] = {"material": cfg.model_dump(mode="json", exclude={"calibrated"}), "seed": seed}

@@ -9,6 +9,7 @@ import typer
 
 from ..constants import STEEL_DENSITY
 from ..errors import InputError
+from ..outputs import check_output_dir, check_output_file
 from ..validation import check_range
 from ._common import print_json, print_table
 
@@ -41,6 +42,8 @@ def show(
     """Capacities (ISO 7546), shell mass, breakout forces (SAE J732) and kinematic ratings."""
     if config_arg is not None and config is not None:
         raise InputError(field="LOADER.yaml/--config", value=str(config_arg), allowed="give the file once")
+    if out is not None:
+        check_output_dir(out, "--out")
     machine = _machine(class_name, config_arg or config)
     s = machine.summary()
     files = {}
@@ -84,6 +87,8 @@ def linkage(
 ) -> None:
     """Bucket pose for a pair of cylinder strokes, or the strokes for a hinge height and bucket
     angle (inverse kinematics). Points are (x, z) in the machine frame."""
+    if plot is not None:
+        check_output_file(plot, "--plot", ".png")
     machine = _machine(class_name, config)
     forward = lift_stroke is not None and tilt_stroke is not None
     inverse = hinge_height is not None and bucket_angle is not None
@@ -127,6 +132,7 @@ def trajectory(
     """Bucket body-frame motion in the world (for the DEM's PrescribedMotion) from strokes."""
     from ..bucket.trajectory import motion_from_csv
 
+    check_output_file(out, "--out")
     summary = motion_from_csv(_machine(class_name, config), strokes_csv, out, start_x=start_x)
     _print_summary(summary, json_out, f"wrote {summary['rows']} poses to {out}")
 
@@ -143,6 +149,7 @@ def forces(
     """Lift and tilt cylinder forces and pressures from a time series of bucket wrenches."""
     from ..bucket.trajectory import forces_from_csv
 
+    check_output_file(out, "--out")
     summary = forces_from_csv(_machine(class_name, config), wrenches_csv, out)
     _print_summary(summary, json_out, f"wrote {summary['rows']} rows to {out}")
 

@@ -26,6 +26,7 @@ from typing import Annotated, Any
 
 import typer
 
+from ..outputs import check_output_dir
 from ._common import print_json, print_table
 
 app = typer.Typer(no_args_is_help=True, help="Calibrate a bulk material from site tests.")
@@ -84,6 +85,7 @@ def bulk(
 
     # every argument is checked before the material file is read and any DEM run starts
     check_calibration_request(method, repose_angle, tolerance, bulk_density, pedestal_angle, count)
+    check_output_dir(out, "--out")
     cfg = load_bulk_material(material)
     options = {
         "bulk_density": bulk_density,
@@ -147,6 +149,9 @@ def mechanical(
     if method not in METHODS:
         raise InputError(field="--method", value=method, allowed=f"one of {', '.join(METHODS)}")
     check_scale(scale)
+    check_output_dir(out, "--out")
+    if pile_cache is not None:
+        check_output_dir(pile_cache, "--pile-cache")
     machine = load_class(machine_class)
     curves = read_curves(measured, machine) if measured else None
     force = None if shovel_force_kn is None else shovel_force_kn * 1e3
@@ -244,6 +249,8 @@ def repose(
     from ..calibration.repose import check_repose_method, run_repose_from_config
 
     check_repose_method(method)
+    if vtk is not None:
+        check_output_dir(vtk, "--vtk")
     cfg = load_bulk_material(material)
     res = run_repose_from_config(
         cfg, seed=seed, count=count, method=method, vtk_dir=vtk, progress=progress and not json_out
@@ -287,6 +294,7 @@ def screen(
     from ..calibration.material import load_bulk_material
     from ..calibration.workflow import screen_material
 
+    check_output_dir(out, "--out")
     cfg = load_bulk_material(material)
     options = {
         "out_dir": out,

@@ -79,7 +79,15 @@ def settle(
     """Pour spheres into a box (floor and four side planes) and let them settle."""
     from ..dem import Interaction
     from ..dem.demo import settle_spheres
+    from ..errors import InputError
+    from ..outputs import check_output_dir
+    from ..resources import check_particle_memory
 
+    if vtk is not None:
+        check_output_dir(vtk, "--vtk")
+    if count < 1:
+        raise InputError(field="--count", value=count, allowed="at least 1 sphere")
+    check_particle_memory(count, field="--count")
     result = settle_spheres(
         _material(density, poisson, None, youngs_modulus),
         Interaction(restitution, friction, rolling_friction=rolling_friction, rolling_model=rolling_model),

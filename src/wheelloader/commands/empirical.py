@@ -6,6 +6,7 @@ from pathlib import Path
 
 import typer
 
+from ..errors import InputError
 from ._common import print_json, print_table
 
 app = typer.Typer(no_args_is_help=True, help="Empirical shovel-force formula F = 9.8 K L^1.25 B (kN).")
@@ -28,7 +29,12 @@ def fit(
 ) -> None:
     """Fit k and K to measured loaders and show measured vs calculated force per loader."""
     from ..empirical import calibrate, plot_calibration, read_measurements
+    from ..outputs import check_output_file
 
+    if plot is not None:
+        check_output_file(plot, "--plot", ".png")
+    if k_decimals is not None and not 0 <= k_decimals <= 12:
+        raise InputError(field="--k-decimals", value=k_decimals, allowed="0 to 12 (decimals of k)")
     result = calibrate(read_measurements(measurements), k=k, k_decimals=k_decimals,
                        weighting=weighting)  # type: ignore[arg-type]
     if plot is not None:

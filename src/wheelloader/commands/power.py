@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from ..errors import InputError
+from ..outputs import check_output_dir
 from ..validation import check_range
 from ._common import print_json, print_table
 
@@ -49,6 +50,8 @@ def accelerate(
 
     if load not in ("none", "full"):
         raise InputError(field="--load", value=load, allowed="'none' or 'full'")
+    if plot is not None:
+        check_output_dir(plot, "--plot")
     veh = load_vehicle(vehicle)
     report, df = run_accelerate(veh, load, _strategy(strategy, front_share), dt=dt)
     if plot is not None:
@@ -87,6 +90,8 @@ def shovel(
     from ..drivetrain import shovel as shovel_scenario
     from ..drivetrain.reports import shovel_report
 
+    if plot is not None:
+        check_output_dir(plot, "--plot")
     veh = load_vehicle(vehicle)
     history = _force(force, veh, peak_force_kN)
     if strategy == "all":
@@ -130,6 +135,8 @@ def cycle(
     from ..drivetrain import load_vehicle
     from ..drivetrain.reports import cycle_report
 
+    if plot is not None:
+        check_output_dir(plot, "--plot")
     veh = load_vehicle(vehicle)
     report, df = cycle_report(veh, _strategy(strategy, front_share), _force(force, veh, None), dt=dt)
     if plot is not None:
@@ -168,6 +175,8 @@ def match(
                                   ("--shovel-result", shovel_result)) if v is not None]
     if shovel_result is not None and len(given) > 1:
         raise InputError(field="/".join(given), value="several", allowed="--shovel-result alone")
+    if plot is not None:
+        check_output_dir(plot, "--plot")
     veh = load_vehicle(vehicle)
     if shovel_result is not None:
         history = ShovelForce.from_shovel_result(shovel_result)

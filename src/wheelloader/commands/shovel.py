@@ -9,6 +9,7 @@ from typing import Any
 import typer
 
 from ..errors import InputError
+from ..outputs import check_output_dir
 from ._common import console, print_json, print_table
 
 app = typer.Typer(help="Shoveling simulation: the bucket driven into a pile (DEM).", no_args_is_help=True)
@@ -30,8 +31,7 @@ _JSON = typer.Option(False, "--json", help="Print one JSON object (SI units).")
 
 def _out_dir(path: Path) -> Path:
     """Create the output directory, refusing a file, or a place that cannot be written."""
-    if path.exists() and not path.is_dir():
-        raise InputError(field="--out", value=str(path), allowed="a directory (this is a file)")
+    check_output_dir(path, "--out")
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -130,6 +130,7 @@ def pile(
     json_out: bool = _JSON,
 ) -> None:
     """Build (or read from the cache) the pile a class's shovel pass runs in."""
+    check_output_dir(cache, "--cache")
     machine, mat, spec = _inputs(
         class_name, material, pile_file, scale, slice_width, full_width, height, shape, face_angle, seed
     )
@@ -190,6 +191,8 @@ def simulate(
     from ..shovel import simulate as run_pass
     from ..shovel.output import summary_rows, write_outputs
 
+    check_output_dir(out, "--out")
+    check_output_dir(cache, "--cache")
     machine, mat, spec = _inputs(class_name, material, pile_file, scale, slice_width, full_width)
     pass_kw = {}
     if speed is not None:
@@ -269,6 +272,8 @@ def table(
 
     names = check_classes([c for c in classes.split(",") if c.strip()])
     check_scale(scale)
+    check_output_dir(out, "--out")
+    check_output_dir(cache, "--cache")
     if workers < 1:
         raise InputError(field="--workers", value=workers, allowed="at least 1")
     n_threads = _threads(threads)
@@ -348,6 +353,8 @@ def cosim(
     from ..shovel.cosim import check_interval, run_strategies, vehicle_for
     from ..shovel.table import check_scale
 
+    check_output_dir(out, "--out")
+    check_output_dir(cache, "--cache")
     machine = load_class(class_name)
     vehicle_for(machine)
     if not all_strategies and strategy not in STRATEGY_NAMES:

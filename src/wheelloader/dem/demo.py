@@ -201,6 +201,9 @@ def settle_spheres(
     ):
         if not (value > 0 and math.isfinite(value)):
             raise InputError(field=name, value=value, allowed="must be > 0")
+    from ..resources import check_particle_memory
+
+    check_particle_memory(int(count))
     t0 = time.perf_counter()
     sim = Simulation(
         Box((0, 0, -radius), (width, width, height + 4 * radius)), dt=dt, seed=seed, threads=threads

@@ -437,6 +437,10 @@ def fill(
     if count is not None:
         if int(count) < 1:
             raise InputError(field="count", value=count, allowed="must be >= 1")
+        from ..resources import check_particle_memory
+
+        per = len(template.radii) if template is not None and hasattr(template, "radii") else 1
+        check_particle_memory(int(count), spheres_per_particle=per)
         sizes = dist.sample(int(count), rng)
     else:
         if not (float(volume) > 0.0):

@@ -55,8 +55,20 @@ TEXTBOOK_K_SCALE = 100.0**DEPTH_EXPONENT * 100.0 * 9.8e-3 / G_FACTOR
 """K (metres, kN) = TEXTBOOK_K_SCALE * K (cm, kgf); equals 31.62."""
 
 
+#: plausible upper bounds of the formula's inputs (SI): K of real materials is of order 1-10
+#: (the paper's 5 t fit 4.73), k about 1, loader buckets below 20 m wide and 10 m deep, shovel
+#: forces below 100 MN; anything beyond is a typing error, not a material
+_UPPER = {"K": 1e3, "K_textbook": 1e3 / TEXTBOOK_K_SCALE, "k": 10.0, "insertion_depth": 10.0,
+          "bucket_width": 20.0, "bucket_depth": 10.0, "shovel_force": 1e8,
+          "insertion_depth_cm": 1e3, "bucket_width_cm": 2e3}
+
+
 def _positive(name: str, value: float, unit: str) -> float:
-    return check_range(name, float(value), gt=0.0, unit=unit)
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        number = value  # check_range names it
+    return check_range(name, number, gt=0.0, le=_UPPER.get(name), unit=unit)
 
 
 def shovel_force(K: float, insertion_depth: float, bucket_width: float) -> float:
@@ -231,7 +243,11 @@ def calibrate(
             "(bucket-depth coefficient, > 0)"
         )
     if k_decimals is not None:
+        check_range("k_decimals", k_decimals, ge=0, le=12)
         k_value = round(k_value, int(k_decimals))
+        if k_value <= 0:
+            raise InputError(field="k_decimals", value=k_decimals,
+                             allowed=f"enough decimals to keep k > 0 (k = {k_value:g} after rounding)")
     force = np.array([m.shovel_force for m in rows])
     g = np.array([1000.0 * G_FACTOR * (k_value * m.bucket_depth) ** DEPTH_EXPONENT * m.bucket_width
                   for m in rows])

@@ -1,0 +1,82 @@
+"""The one check of an output path, made by every command before any work starts.
+
+A command that writes a folder (``--out``, ``--vtk``, ``--cache``) calls
+:func:`check_output_dir`; one that writes a single file (``--plot x.png``, a motion
+CSV) calls :func:`check_output_file`. Both refuse, with one
+:class:`~wheelloader.errors.InputError` naming the option and the path:
+
+* a folder path that is an existing file, or a file path that is an existing folder;
+* a path below an existing file (its parent cannot be a folder);
+* a place that cannot be written (the nearest existing folder is not writable).
+
+Missing parent folders are allowed: the writers create them (``mkdir -p``). Nothing is
+created here, so a command refused later leaves no empty folder behind.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from .errors import InputError
+
+__all__ = ["check_output_dir", "check_output_file"]
+
+
+def _nearest_existing(path: Path) -> Path:
+    current = path
+    while not current.exists() and current != current.parent:
+        current = current.parent
+    return current
+
+
+def _check_creatable(path: Path, option: str, what: str) -> None:
+    """``path`` does not exist: its nearest existing ancestor must be a writable folder."""
+    base = _nearest_existing(path.absolute().parent)
+    if not base.is_dir():
+        raise InputError(field=option, value=str(path),
+                         allowed=f"{what} whose parent is a folder ({base} is a file)")
+    if not os.access(base, os.W_OK | os.X_OK):
+        raise InputError(field=option, value=str(path),
+                         allowed=f"{what} in a writable place ({base} cannot be written)")
+
+
+def check_output_dir(path: str | Path, option: str) -> Path:
+    """Check that ``path`` can be the output folder of ``option`` (see the module doc).
+
+    Returns ``path`` as a :class:`~pathlib.Path`; raises InputError otherwise.
+    """
+    path = Path(path)
+    if str(path).strip() == "":
+        raise InputError(field=option, value=str(path), allowed="a folder path (not empty)")
+    if path.exists():
+        if not path.is_dir():
+            raise InputError(field=option, value=str(path), allowed="a folder (this is a file)")
+        if not os.access(path, os.W_OK | os.X_OK):
+            raise InputError(field=option, value=str(path), allowed="a writable folder")
+        return path
+    _check_creatable(path, option, "a folder")
+    return path
+
+
+def check_output_file(path: str | Path, option: str, suffix: str | None = None) -> Path:
+    """Check that ``path`` can be the output file of ``option`` (see the module doc).
+
+    ``suffix`` (e.g. ``".png"``), when given, is the file type the option writes; another
+    suffix is refused, so no ``NAME.png`` is written beside the path that was asked for.
+    Returns ``path``; raises InputError otherwise.
+    """
+    path = Path(path)
+    if str(path).strip() == "" or path.name in ("", ".", ".."):
+        raise InputError(field=option, value=str(path), allowed="a file path")
+    if path.is_dir():
+        raise InputError(field=option, value=str(path),
+                         allowed=f"a file path{f' ending in {suffix}' if suffix else ''} (this is a folder)")
+    if suffix is not None and path.suffix.lower() != suffix:
+        raise InputError(field=option, value=str(path), allowed=f"a file path ending in {suffix}")
+    if path.exists():
+        if not os.access(path, os.W_OK):
+            raise InputError(field=option, value=str(path), allowed="a writable file")
+        return path
+    _check_creatable(path, option, "a file")
+    return path
