@@ -27,37 +27,48 @@ from .geometry import heap_volume
 
 __all__ = ["mesh_capacity", "load_stl", "MAX_RAYS", "shell_mass"]
 
+MAX_EXTENT = 20.0
+"""Largest bucket mesh [m] across (the 35 t class is 4.1 m wide); larger is a unit mistake."""
+MIN_RAYS_ACROSS = 20
+"""Fewest rays along the strike line and across the width (coarser misses the curved back)."""
 MAX_RAYS = 20_000_000
 """Largest ray grid mesh_capacity casts (memory ~ 8 bytes per ray, plus per-triangle blocks)."""
 
 
 def load_stl(path: str | Path):
-    """Read an STL file (metres, body frame) as a trimesh.Trimesh; InputError if unusable."""
-    import trimesh
+    """Read an STL file (metres, body frame) as a trimesh.Trimesh; InputError if unusable
+    (:func:`wheelloader.dem.stl.load_trimesh`) or larger than a bucket (:data:`MAX_EXTENT`)."""
+    from ..dem.stl import load_trimesh
 
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"{path}: file not found")
-    try:
-        mesh = trimesh.load_mesh(path, file_type="stl")
-    except Exception as exc:  # trimesh raises many types for corrupt files
-        raise InputError(f"{path}: not a readable STL ({exc.__class__.__name__})") from None
-    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
-        raise InputError(f"{path}: STL holds no triangles")
+    mesh = load_trimesh(path)
+    _check_extent(np.asarray(mesh.vertices, dtype=float), str(path))
     return mesh
 
 
-def mesh_capacity(mesh, *, spacing: float = 0.01, inner_width: float | None = None) -> dict[str, float]:
+def _check_extent(v: np.ndarray, source: str | None) -> float:
+    extent = float(np.max(v.max(axis=0) - v.min(axis=0)))
+    if extent > MAX_EXTENT:
+        hint = " (an STL in millimetres? scale it by 0.001)" if extent > 1000 * 0.05 else ""
+        raise InputError(field="mesh size", value=f"{extent:.4g} m", source=source,
+                         allowed=f"a bucket at most {MAX_EXTENT:g} m across, coordinates in metres{hint}")
+    return extent
+
+
+def mesh_capacity(mesh, *, spacing: float = 0.01, inner_width: float | None = None,
+                  source: str | None = None) -> dict[str, float]:
     """Struck and heaped capacity [m^3] of a bucket mesh by ray casting (see module doc).
 
     Returns ``struck_capacity_m3``, ``heaped_capacity_m3``, ``strike_length_m``,
-    ``inner_width_m`` (given or detected) and ``spacing_m``.
+    ``inner_width_m`` (given or detected) and ``spacing_m``. ``source`` (the file) is named in
+    errors: a mesh larger than :data:`MAX_EXTENT`, a ``spacing`` coarser than
+    :data:`MIN_RAYS_ACROSS` rays, a hole below the opening.
     """
     check_range("spacing", spacing, gt=0, unit="m")
     v = np.asarray(mesh.vertices, dtype=float)
     f = np.asarray(mesh.faces, dtype=np.int64)
     if len(f) == 0:
         raise InputError(field="mesh", value=0, allowed="a mesh with triangles")
+    _check_extent(v, source)
     x, z = v[:, 0], v[:, 2]
     x_tip = x.max()
     on_tip = x >= x_tip - 1e-9
@@ -76,8 +87,13 @@ def mesh_capacity(mesh, *, spacing: float = 0.01, inner_width: float | None = No
     xr = c * dx - s * dz
     zr = s * dx + c * dz
     y = v[:, 1]
-    nx = max(1, int(math.ceil(b / spacing)))
     y0, y1 = y.min(), y.max()
+    coarsest = min(b, y1 - y0) / MIN_RAYS_ACROSS
+    if spacing > coarsest:
+        raise InputError(field="spacing", value=spacing, source=source, allowed=(
+            f"at most {coarsest:.3g} m for this mesh ({MIN_RAYS_ACROSS} rays along the "
+            f"{b:.3g} m strike line and across the {y1 - y0:.3g} m width)"))
+    nx = max(1, int(math.ceil(b / spacing)))
     ny = max(1, int(math.ceil((y1 - y0) / spacing)))
     if nx * ny > MAX_RAYS:
         finest = math.sqrt(b * (y1 - y0) / MAX_RAYS)
@@ -106,6 +122,13 @@ def mesh_capacity(mesh, *, spacing: float = 0.01, inner_width: float | None = No
         ok = inside & (zz <= tol)
         sub = best[i0:i1, j0:j1]
         sub[ok] = np.maximum(sub[ok], zz[ok])
+    # rays in the middle of the opening that hit nothing: the mesh has a hole (open floor)
+    core = ~np.isfinite(best[nx // 4: nx - nx // 4, ny // 4: ny - ny // 4])
+    if core.size and core.mean() > 0.01:
+        raise InputError(field="mesh", source=source,
+                         value=f"{core.mean():.0%} of the rays in the middle of the opening hit no surface",
+                         allowed="a bucket mesh closed below its opening (no holes in "
+                         "the floor or back)")
     depth = np.where(np.isfinite(best), -best, 0.0)
     depth = np.clip(depth, 0.0, None)
     struck = float(depth.sum() * hx * hy)

@@ -174,7 +174,7 @@ def capacity(
 
     check_range("--density", density, gt=0, unit="kg/m^3")
     mesh = load_stl(stl)
-    out = mesh_capacity(mesh, spacing=spacing, inner_width=inner_width)
+    out = mesh_capacity(mesh, spacing=spacing, inner_width=inner_width, source=str(stl))
     out["watertight"] = bool(mesh.is_watertight)
     out["shell_mass_kg"] = shell_mass(mesh, density)
     out["stl"] = str(stl)

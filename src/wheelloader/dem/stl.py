@@ -24,6 +24,31 @@ def _triangle_areas(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     return 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
 
 
+_NOT_STL = ("not an STL file: neither binary (80-byte header, facet count matching the file size) "
+            "nor ASCII ('solid', 'facet normal', 'vertex' lines)")
+
+
+def load_trimesh(path: str | os.PathLike[str], *, process: bool = True) -> Any:
+    """The one STL reader of the package: ``trimesh.Trimesh`` of ``path`` with finite vertices
+    and at least one facet, or an InputError naming the file and what an STL must be."""
+    import trimesh
+
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(field="path", value=str(p), allowed="must be an existing STL file", source=str(p))
+    try:
+        mesh = trimesh.load_mesh(str(p), file_type="stl", process=process)
+    except Exception:  # trimesh raises many types (even ModuleNotFoundError) for corrupt files
+        raise InputError(_NOT_STL, source=str(p)) from None
+    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise InputError(f"holds no triangles ({_NOT_STL})", source=str(p))
+    if not np.all(np.isfinite(np.asarray(mesh.vertices, dtype=float))):
+        raise InputError(
+            field="vertices", value="non-finite", allowed="must be finite numbers", source=str(p)
+        )
+    return mesh
+
+
 def read_stl(
     path: str | os.PathLike[str], *, remove_degenerate: bool = False, scale: float = 1.0
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -48,30 +73,13 @@ def read_stl(
 
     Raises :class:`InputError` if the file is missing, unreadable, not an STL, or has no facets.
     """
-    import trimesh
-
     p = Path(path)
-    if not p.is_file():
-        raise InputError(field="path", value=str(p), allowed="must be an existing STL file", source=str(p))
     s = float(scale)
     if not np.isfinite(s) or s <= 0.0:
         raise InputError(field="scale", value=scale, allowed="must be finite and > 0")
-    try:
-        mesh = trimesh.load_mesh(str(p), file_type="stl", process=False)
-    except Exception as exc:  # trimesh raises many types for corrupt files
-        raise InputError(
-            f"cannot read STL: {type(exc).__name__}: {exc}".splitlines()[0], source=str(p)
-        ) from None
-    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
-        raise InputError(
-            field="facets", value=0, allowed="the STL file must contain at least one facet", source=str(p)
-        )
+    mesh = load_trimesh(p, process=False)
     vertices = np.asarray(mesh.vertices, dtype=np.float64)
     faces = np.asarray(mesh.faces, dtype=np.int64)
-    if not np.all(np.isfinite(vertices)):
-        raise InputError(
-            field="vertices", value="non-finite", allowed="must be finite numbers", source=str(p)
-        )
     # merge exactly coincident vertices (STL repeats every vertex per facet)
     unique, inverse = np.unique(vertices, axis=0, return_inverse=True)
     inverse = inverse.reshape(-1)
