@@ -48,6 +48,17 @@ class _UserErrorGroup(TyperGroup):
         except SimulationError as exc:
             typer.echo(f"simulation stopped: {exc}", err=True)
             ctx.exit(3)
+        except MemoryError:
+            typer.echo("error: out of memory: the run needs more memory than this machine has; "
+                       "give fewer particles (--count) or a coarser --scale", err=True)
+            ctx.exit(2)
+        except KeyboardInterrupt as exc:
+            import signal
+
+            signum = getattr(exc, "signum", signal.SIGINT)
+            typer.echo(f"interrupted ({signal.Signals(signum).name}): finished runs are saved; "
+                       "run the same command again to resume", err=True)
+            ctx.exit(128 + int(signum))
 
 
 app = typer.Typer(

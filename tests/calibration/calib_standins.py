@@ -76,3 +76,21 @@ def noisy_repose_standin(params: dict) -> dict:
     rng = np.random.default_rng([*key, int(params.get("seed", 0))])
     out["repose_angle_deg"] += float(params.get("noise_deg", 0.0)) * float(rng.standard_normal())
     return out
+
+
+def bad_geometry(params: dict) -> dict:
+    """x = 2 raises an InputError (deterministic); x = 4 a RuntimeError; else x^2."""
+    from wheelloader.errors import InputError
+
+    x = int(params["x"])
+    if x == 2:
+        raise InputError(field="geometry", value=x, allowed="a closed bucket")
+    if x == 4:
+        raise RuntimeError(f"diverged (call log {params.get('tag', '')})")
+    return {"y": float(x * x)}
+
+
+def slow_square(params: dict) -> dict:
+    """Sleep ``sleep`` seconds, return x^2 (for the SIGTERM test: workers busy when it comes)."""
+    time.sleep(float(params.get("sleep", 0.5)))
+    return {"y": float(params["x"]) ** 2, "pid": os.getpid()}

@@ -160,3 +160,74 @@ def test_dask_local_cluster_matches_local_runner(tmp_path: Path) -> None:
                                   np.linspace(0.0, 2.0, 5))
     with pytest.raises(InputError, match="scheduler"):
         run_sweep([{"x": 9.0}], standins.quadratic, tmp_path / "bad", scheduler="nonsense")
+
+
+def test_deterministic_failure_is_not_retried_and_errors_survive_a_resume(tmp_path: Path) -> None:
+    jobs = [{"x": x} for x in (1, 2, 4)]
+    report = run_sweep(jobs, standins.bad_geometry, tmp_path, workers=1, retries=1, progress=False)
+    df = pd.read_parquet(tmp_path / "results.parquet").set_index("param.x")
+    assert df.loc[2, "status"] == "failed" and df.loc[2, "attempts"] == 1  # InputError: one attempt
+    assert df.loc[4, "status"] == "failed" and df.loc[4, "attempts"] == 2  # RuntimeError: retried
+    assert report.retried == 1 and sorted(report.failed) == sorted(Job(j).key for j in jobs[1:])
+    # a rerun of the failed jobs keeps the earlier attempts' errors beside the new ones
+    run_sweep(jobs, standins.bad_geometry, tmp_path, workers=1, retries=1, rerun_failed=True,
+              progress=False)
+    rec = ResultStore(tmp_path).get(Job(jobs[2]).key)
+    assert len(rec["errors"]) == 4 and all("diverged" in e for e in rec["errors"])
+    assert len(ResultStore(tmp_path).get(Job(jobs[1]).key)["errors"]) == 2
+
+
+def _children(pid: int) -> set[int]:
+    """Every descendant process of ``pid`` (from /proc)."""
+    parents: dict[int, int] = {}
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                stat = (entry / "stat").read_text()
+            except OSError:
+                continue
+            parents[int(entry.name)] = int(stat.rsplit(")", 1)[1].split()[1])
+    out, frontier = set(), {pid}
+    while frontier:
+        frontier = {p for p, pp in parents.items() if pp in frontier} - out
+        out |= frontier
+    return out
+
+
+@pytest.mark.skipif(not Path("/proc").exists(), reason="needs /proc to list child processes")
+def test_sigterm_stops_pool_workers_and_keeps_finished_runs(tmp_path: Path) -> None:
+    store_dir = tmp_path / "store"
+    n = 12
+    script = (
+        f"import sys; sys.path.insert(0, {str(HERE)!r})\n"
+        "import calib_standins as s\n"
+        "from wheelloader.calibration.sweeps import run_sweep\n"
+        f"jobs = [{{'x': i, 'sleep': 0.4}} for i in range({n})]\n"
+        f"run_sweep(jobs, s.slow_square, {str(store_dir)!r}, workers=2, progress=False)\n"
+    )
+    err_file = tmp_path / "stderr.txt"  # a file, not a pipe: orphans holding it cannot block us
+    with err_file.open("w") as err_fh:
+        proc = subprocess.Popen([sys.executable, "-c", script], stderr=err_fh)
+    store = ResultStore(store_dir)
+    deadline = time.time() + 120
+    while len(store.keys("ok")) < 2 and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    children = _children(proc.pid)
+    assert children, "the pool had no worker processes"
+    os.kill(proc.pid, signal.SIGTERM)
+    proc.wait(timeout=60)
+    assert proc.returncode != 0 and "SweepInterrupted" in err_file.read_text()
+    time.sleep(0.5)
+    alive = {c for c in children if Path(f"/proc/{c}").exists()
+             and "Z" not in (Path(f"/proc/{c}/stat").read_text().rsplit(")", 1)[1].split()[:1])}
+    for c in alive:  # do not leave them behind even when the check fails
+        os.kill(c, signal.SIGKILL)
+    assert alive == set(), f"processes left running: {alive}"
+    finished = store.keys("ok")
+    df = pd.read_parquet(store_dir / "results.parquet")  # the table was rewritten on the way out
+    assert set(df["key"]) == finished and 2 <= len(finished) < n
+    assert (df["y"] == df["param.x"] ** 2.0).all()
+    # the rerun runs exactly the others
+    jobs = [Job({"x": i, "sleep": 0.4}) for i in range(n)]
+    again = run_sweep(jobs, standins.slow_square, store_dir, workers=1, progress=False)
+    assert again.skipped == len(finished) and again.executed == n - len(finished)

@@ -19,7 +19,16 @@ Because a record is written (atomically) the moment its job ends, an interrupted
 re-run of the same sweep skips every job whose record says ``ok``: none runs twice. A
 job that raises is recorded with its error and retried once (``retries=1``); if it
 fails again it stays in the store as ``failed`` with both errors, and the sweep report
-lists it: nothing is dropped silently.
+lists it: nothing is dropped silently. A deterministic failure (an
+:class:`~wheelloader.errors.InputError`: a bad geometry, a value out of range) is not
+retried, since the same input fails the same way. Every attempt's error is kept in the
+record (``errors``, also across a resumed sweep).
+
+Shutdown: SIGTERM is turned into :class:`SweepInterrupted` (a ``KeyboardInterrupt``, as
+Ctrl-C is) while a sweep runs; pool workers ignore SIGINT, so on either signal the
+parent records the runs that have already finished, terminates the workers, rewrites
+the table and raises: no worker is left running, no finished run is lost, and a re-run
+resumes with the rest.
 
 Execution: ``workers=1`` runs in this process; more workers use a local process pool
 (``spawn``) sized so ``workers * threads_per_worker`` never exceeds the cores, each
@@ -27,7 +36,9 @@ worker limiting numba to its share of threads (``NUMBA_NUM_THREADS`` set before 
 loads). ``scheduler="local"`` starts a ``dask.distributed.LocalCluster``;
 ``scheduler="tcp://host:8786"`` connects to a running Dask scheduler; a
 ``distributed.Client`` may be passed as well. The store is always written by the
-process that calls :func:`run_sweep`, so workers need no shared file system.
+process that calls :func:`run_sweep`, so workers need no shared file system. A Dask
+scheduler runs the code it is sent (pickled tasks, and it may send code back): connect
+only to a scheduler you control.
 """
 
 from __future__ import annotations
@@ -36,6 +47,8 @@ import hashlib
 import json
 import math
 import os
+import signal
+import threading
 import time
 import traceback
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -60,7 +73,16 @@ __all__ = [
     "plan_workers",
     "run_sweep",
     "available_cores",
+    "SweepInterrupted",
 ]
+
+
+class SweepInterrupted(KeyboardInterrupt):
+    """A sweep stopped by SIGINT or SIGTERM after saving its finished runs; ``signum`` says which."""
+
+    def __init__(self, signum: int = signal.SIGINT, message: str = "") -> None:
+        self.signum = signum
+        super().__init__(message or f"sweep interrupted by {signal.Signals(signum).name}")
 
 ENGINE_VERSION = f"wheelloader-{__version__}"
 
@@ -274,12 +296,34 @@ def execute_job(simulator: Simulator, params: dict, threads: int | None = None) 
                 "runtime_s": time.perf_counter() - start}
     except Exception as exc:  # noqa: BLE001 - every failure is recorded, never swallowed
         tb = traceback.format_exception_only(type(exc), exc)[-1].strip()
+        # an InputError fails the same way on every attempt: not worth a retry
         return {"ok": False, "results": {}, "arrays": {}, "error": tb,
-                "runtime_s": time.perf_counter() - start}
+                "runtime_s": time.perf_counter() - start, "deterministic": isinstance(exc, InputError)}
 
 
 def _pool_worker_init(threads: int) -> None:
     _limit_threads(threads)
+    # Ctrl-C reaches the whole process group: the parent alone decides, then terminates us
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class _SignalsAsInterrupt:
+    """While active (main thread only), SIGTERM raises :class:`SweepInterrupted` like SIGINT."""
+
+    def __enter__(self) -> _SignalsAsInterrupt:
+        self._old: dict[int, Any] = {}
+        if threading.current_thread() is threading.main_thread():
+            for signum in (signal.SIGTERM, signal.SIGINT):
+                self._old[signum] = signal.signal(signum, self._raise)
+        return self
+
+    @staticmethod
+    def _raise(signum: int, frame: Any) -> None:
+        raise SweepInterrupted(signum)
+
+    def __exit__(self, *exc: Any) -> None:
+        for signum, handler in self._old.items():
+            signal.signal(signum, handler)
 
 
 @dataclass(frozen=True)
@@ -367,8 +411,12 @@ def run_sweep(
     max_attempts = 1 + retries
     pending: list[tuple[Job, int]] = []  # (job, attempts already made)
     skipped = 0
+    errors: dict[str, list[str]] = {}
     for job in unique.values():
         rec = store.get(job.key)
+        if rec is not None and rec["status"] != "ok":
+            # the errors of earlier attempts (earlier sweeps) stay in the record
+            errors[job.key] = list(rec.get("errors") or ([rec["error"]] if rec.get("error") else []))
         if rec is None:
             pending.append((job, 0))
         elif rec["status"] == "ok":
@@ -388,7 +436,6 @@ def run_sweep(
             threads = max(1, available_cores() // n_workers)
 
     state = {"executed": 0, "succeeded": 0, "retried": 0, "failed": []}
-    errors: dict[str, list[str]] = {}
     bar = _Progress(len(pending), progress, description)
     start = time.perf_counter()
 
@@ -405,9 +452,9 @@ def run_sweep(
             bar.advance()
             return False
         errors.setdefault(job.key, []).append(outcome["error"])
-        again = attempts < max_attempts
+        again = attempts < max_attempts and not outcome.get("deterministic", False)
         store.put({**base, "status": "error" if again else "failed", "results": {},
-                   "error": " | ".join(errors[job.key])})
+                   "error": " | ".join(errors[job.key]), "errors": errors[job.key]})
         if again:
             state["retried"] += 1
         else:
@@ -415,7 +462,9 @@ def run_sweep(
             bar.advance()
         return again
 
+    guard = _SignalsAsInterrupt()
     try:
+        guard.__enter__()
         if scheduler is not None:
             _run_dask(pending, simulator, scheduler, n_workers, threads, finish)
         elif n_workers == 1:
@@ -427,8 +476,10 @@ def run_sweep(
         else:
             _run_pool(pending, simulator, n_workers, threads, finish)
     finally:
+        guard.__exit__()
         bar.close()
-        store.write_table()
+        with _deferred_signals():  # a second signal must not leave a half-written table
+            store.write_table()
     return SweepReport(total=len(unique), skipped=skipped, executed=state["executed"],
                        succeeded=state["succeeded"], retried=state["retried"], failed=state["failed"],
                        wall_s=time.perf_counter() - start, workers=n_workers,
@@ -443,27 +494,75 @@ def _run_pool(pending: Sequence[tuple[Job, int]], simulator: Simulator, n_worker
     while queue:
         pool = ProcessPoolExecutor(max_workers=n_workers, mp_context=mp.get_context("spawn"),
                                    initializer=_pool_worker_init, initargs=(threads,))
-        futures = {}
-        try:
-            for job, made in queue:
-                futures[pool.submit(execute_job, simulator, job.params, threads)] = (job, made)
-            queue = []
-            remaining = set(futures)
-            while remaining:
-                done, remaining = wait(remaining, return_when=FIRST_COMPLETED)
-                for fut in done:
-                    job, made = futures[fut]
-                    try:
-                        outcome = fut.result()
-                    except BrokenProcessPool:
-                        outcome = {"ok": False, "results": {}, "arrays": {},
-                                   "error": "worker process died (BrokenProcessPool)", "runtime_s": 0.0}
-                    if finish(job, made + 1, outcome):
-                        queue.append((job, made + 1))
-        except BaseException:
-            pool.shutdown(wait=False, cancel_futures=True)
-            raise
+        futures = {pool.submit(execute_job, simulator, job.params, threads): (job, made)
+                   for job, made in queue}
+        queue = _collect(pool, futures, finish)
         pool.shutdown(wait=True)
+
+
+def _collect(pool: ProcessPoolExecutor, futures: dict, finish: Callable[[Job, int, dict], bool]
+             ) -> list[tuple[Job, int]]:
+    """Record every future as it finishes; return the jobs to run again. On an interrupt, record
+    what has finished, stop the workers (no orphans) and re-raise."""
+    again: list[tuple[Job, int]] = []
+    recorded: set[Any] = set()
+
+    def record(fut: Any) -> None:
+        job, made = futures[fut]
+        recorded.add(fut)
+        try:
+            outcome = fut.result()
+        except BrokenProcessPool:
+            outcome = {"ok": False, "results": {}, "arrays": {},
+                       "error": "worker process died (BrokenProcessPool)", "runtime_s": 0.0}
+        if finish(job, made + 1, outcome):
+            again.append((job, made + 1))
+
+    try:
+        remaining = set(futures)
+        while remaining:
+            done, remaining = wait(remaining, return_when=FIRST_COMPLETED)
+            for fut in done:
+                record(fut)
+    except BaseException:
+        with _deferred_signals():
+            for fut in futures:
+                if fut not in recorded and fut.done() and not fut.cancelled():
+                    try:
+                        record(fut)
+                    except Exception:  # noqa: BLE001 - a broken future: nothing to save
+                        pass
+            _terminate_pool(pool)
+        raise
+    return again
+
+
+class _deferred_signals:  # noqa: N801 - used as a context manager
+    """Ignore SIGINT/SIGTERM for the few milliseconds the store is written and workers stopped."""
+
+    def __enter__(self) -> None:
+        self._old = {}
+        if threading.current_thread() is threading.main_thread():
+            for signum in (signal.SIGTERM, signal.SIGINT):
+                self._old[signum] = signal.signal(signum, signal.SIG_IGN)
+
+    def __exit__(self, *exc: Any) -> None:
+        for signum, handler in self._old.items():
+            signal.signal(signum, handler)
+
+
+def _terminate_pool(pool: ProcessPoolExecutor) -> None:
+    """Cancel the queued jobs and terminate the running workers, waiting until they are gone."""
+    processes = list(getattr(pool, "_processes", {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in processes:
+        if proc.is_alive():
+            proc.terminate()
+    for proc in processes:
+        proc.join(timeout=5)
+        if proc.is_alive():
+            proc.kill()
+            proc.join(timeout=5)
 
 
 def _run_dask(pending: Sequence[tuple[Job, int]], simulator: Simulator, scheduler: Any, n_workers: int,
