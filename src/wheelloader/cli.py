@@ -18,12 +18,14 @@ from typing import Any
 
 import click
 import typer
+from typer._click import exceptions as _click_errors  # typer's own copy of click
 from typer.core import TyperGroup
 
 from . import __version__
 from .commands import bucket, calibrate, dem, empirical, power, shovel
 from .config import PLAUSIBLE_MAGNITUDE
-from .errors import InputError, SimulationError
+from .errors import InputError, SimulationError, short_repr
+from .outputs import failure_checkpoints_in
 
 # (command name, command module, one-line help); explicit imports, so a broken module fails loudly
 COMMAND_GROUPS: list[tuple[str, object, str]] = [
@@ -42,6 +44,21 @@ class _UserErrorGroup(TyperGroup):
     def invoke(self, ctx: click.Context):  # type: ignore[override]
         try:
             return super().invoke(ctx)
+        except _click_errors.NoArgsIsHelpError:
+            raise
+        except _click_errors.UsageError as exc:
+            # click's own refusals (an unknown option, a bad integer) in the same single line
+            where = exc.ctx.command_path if exc.ctx is not None else ctx.command_path
+            message = " ".join(exc.format_message().split())
+            cause = exc.__cause__ or exc.__context__
+            errors = getattr(cause, "errors", None)
+            if callable(errors):  # a conversion error: name the value that was given
+                try:
+                    message += f" (got {short_repr(errors()[0]['input'])})"
+                except (LookupError, TypeError):
+                    pass
+            typer.echo(f"error: {where}: {message} (see {where} --help)", err=True)
+            ctx.exit(2)
         except InputError as exc:
             typer.echo(f"error: {exc}", err=True)
             ctx.exit(2)
@@ -129,6 +146,16 @@ def _check_numbers(kwargs: dict[str, Any], names: dict[str, str]) -> None:
                     else f"a magnitude of at most {PLAUSIBLE_MAGNITUDE:g}"))
 
 
+def _output_folder(kwargs: dict[str, Any]) -> Path | None:
+    """The folder a command writes into (``--out``, else ``--vtk``): a failed DEM run saves its
+    checkpoint there, beside the run's other outputs (a file's folder for a file ``--out``)."""
+    for name in ("out", "vtk"):
+        value = kwargs.get(name)
+        if isinstance(value, Path):
+            return value.parent if value.suffix else value
+    return None
+
+
 def _guard_numbers(group: typer.Typer) -> None:
     """Wrap every command callback of ``group`` with :func:`_check_numbers` (one check for all
     numeric options, made before the command does any work)."""
@@ -140,7 +167,8 @@ def _guard_numbers(group: typer.Typer) -> None:
 
         def guarded(*args: Any, __callback: Any = callback, __names: Any = names, **kwargs: Any) -> Any:
             _check_numbers(kwargs, __names)
-            return __callback(*args, **kwargs)
+            with failure_checkpoints_in(_output_folder(kwargs)):
+                return __callback(*args, **kwargs)
 
         functools.update_wrapper(guarded, callback)
         guarded._numbers_guarded = True  # type: ignore[attr-defined]

@@ -11,16 +11,23 @@ CSV) calls :func:`check_output_file`. Both refuse, with one
 
 Missing parent folders are allowed: the writers create them (``mkdir -p``). Nothing is
 created here, so a command refused later leaves no empty folder behind.
+
+:func:`failure_checkpoints_in` names the folder where a DEM run that stops on an error
+saves its checkpoint (the CLI uses the command's output folder), so it lands beside
+the run's other outputs and never in the current directory.
 """
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import os
+from collections.abc import Iterator
 from pathlib import Path
 
 from .errors import InputError
 
-__all__ = ["check_output_dir", "check_output_file"]
+__all__ = ["check_output_dir", "check_output_file", "failure_checkpoints_in", "failure_folder"]
 
 
 def _nearest_existing(path: Path) -> Path:
@@ -80,3 +87,22 @@ def check_output_file(path: str | Path, option: str, suffix: str | None = None) 
         return path
     _check_creatable(path, option, "a file")
     return path
+
+
+_FAILURE_DIR: contextvars.ContextVar[Path | None] = contextvars.ContextVar("failure_dir", default=None)
+
+
+def failure_folder() -> Path | None:
+    """The folder set by the innermost :func:`failure_checkpoints_in`, or None."""
+    return _FAILURE_DIR.get()
+
+
+@contextlib.contextmanager
+def failure_checkpoints_in(folder: str | Path | None) -> Iterator[None]:
+    """Within the block, a simulation with ``failure_dir="auto"`` that stops on an error saves
+    its checkpoint in ``folder`` (a run's output folder) instead of the temp dir."""
+    token = _FAILURE_DIR.set(None if folder is None else Path(folder))
+    try:
+        yield
+    finally:
+        _FAILURE_DIR.reset(token)

@@ -200,3 +200,51 @@ def test_other_bad_input(glass):
     narrow.add_spheres([[0.01, 0.5, 0.5]], 0.005, glass)
     with pytest.raises(InputError, match="periodic axis"):
         narrow.step(1)
+
+
+@pytest.mark.parametrize("key,index,value", [
+    ("pos", (0, 2), np.nan),  # a position moves by a finite step: only its own check sees it
+    ("pos", (0, 0), np.inf),
+    ("omg", (0, 1), np.nan),
+    ("force", (0, 2), np.nan),  # enters the velocity at the next half kick
+])
+def test_non_finite_sphere_state_is_reported(glass, key, index, value):
+    sim = dem.Simulation(dem.Box((-1, -1, -1), (1, 1, 1)), gravity=(0, 0, 0), threads=1, failure_dir=None)
+    sim.set_interaction(glass, glass, dem.Interaction(0.5, 0.5))
+    sim.add_spheres([[0, 0, 0], [0.5, 0, 0]], R, glass)
+    sim.dt = 1e-5
+    sim.step(3)
+    sim._s[key][index] = value
+    with pytest.raises(SimulationError, match="non-finite") as info:
+        sim.step(5)
+    assert info.value.step == 3 and info.value.particle == sim.particles.ids[0]
+
+
+@pytest.mark.parametrize("key,index", [("pos", (0, 1)), ("q", (0, 0)), ("L", (0, 2))])
+def test_non_finite_clump_state_is_reported(glass, key, index):
+    sim = dem.Simulation(dem.Box((-1, -1, -1), (1, 1, 1)), gravity=(0, 0, 0), threads=1, failure_dir=None)
+    sim.set_interaction(glass, glass, dem.Interaction(0.5, 0.5))
+    tpl = dem.ClumpTemplate([[0, 0, 0], [0.004, 0, 0]], [0.004, 0.003])
+    sim.add_clumps(tpl, [[0, 0, 0], [0.5, 0, 0]], glass)
+    sim.dt = 1e-5
+    sim.step(3)
+    sim._b[key][index] = np.nan
+    with pytest.raises(SimulationError, match="non-finite") as info:
+        sim.step(5)
+    assert info.value.step in (3, 4)
+
+
+def test_failure_checkpoint_goes_to_the_runs_folder_not_the_cwd(glass, tmp_path, monkeypatch):
+    from wheelloader.outputs import failure_checkpoints_in
+
+    monkeypatch.chdir(tmp_path)
+    sim = dem.Simulation(dem.Box((-1, -1, -1), (1, 1, 1)), gravity=(0, 0, 0), threads=1)
+    sim.set_interaction(glass, glass, dem.Interaction(0.5, 0.5))
+    sim.add_spheres([[0, 0, 0]], R, glass)
+    sim.dt = 1e-5
+    sim._s["vel"][0, 0] = np.nan
+    with failure_checkpoints_in(tmp_path / "out"), pytest.raises(SimulationError) as info:
+        sim.step(2)
+    assert info.value.checkpoint == str(tmp_path / "out" / "dem_failure_step0.h5")
+    assert (tmp_path / "out" / "dem_failure_step0.h5").is_file()
+    assert not list(tmp_path.glob("*.h5"))  # nothing in the current directory

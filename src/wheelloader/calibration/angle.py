@@ -195,8 +195,10 @@ def measure_repose_angle(
             used += n_used
     valid = angles[np.isfinite(angles)]
     if valid.size == 0:
-        raise InputError(field="points", value=f"{pts.shape[0]} points",
-                         allowed=f"no sector has {min_points} flank points; is this a pile?")
+        raise InputError(field="points", value=f"{pts.shape[0]} points", allowed=(
+            f"a pile large enough to measure: no sector has {min_points} points on its flank "
+            "(too few particles, or they spread flat); give more particles (--count, or "
+            "repose_test.count in the material file)"))
     spread = float(np.std(valid, ddof=1)) if valid.size > 1 else 0.0
     return ReposeAngleMeasurement(
         angle_deg=float(valid.mean()),

@@ -13,7 +13,7 @@ from rich.table import Table
 
 from ..results import to_jsonable
 
-__all__ = ["print_json", "print_table", "to_jsonable", "console"]
+__all__ = ["print_json", "print_table", "to_jsonable", "console", "check_threads", "warn_scheduler"]
 
 console = Console()
 
@@ -31,3 +31,26 @@ def print_table(title: str, headers: Sequence[str], rows: Iterable[Sequence[Any]
     for row in rows:  # escaped: units in square brackets ([kN], [m]) are not rich markup
         table.add_row(*[escape(f"{v:.4g}" if isinstance(v, float) else str(v)) for v in row])
     console.print(table)
+
+
+def check_threads(threads: int | None, option: str = "--threads") -> int | None:
+    """``threads`` if None or 1 to ``os.cpu_count()``; more threads than cores is refused (it
+    would only slow the run down), as is fewer than one."""
+    import os
+
+    from ..errors import InputError
+
+    if threads is None:
+        return None
+    cores = os.cpu_count() or 1
+    if not 1 <= threads <= cores:
+        raise InputError(field=option, value=threads, allowed=f"1 to {cores} (this machine's cores)")
+    return threads
+
+
+def warn_scheduler(address: str | None) -> None:
+    """One line on stderr when a remote Dask scheduler is given: it runs the code it is sent."""
+    if address and address != "local":
+        typer.echo(f"warning: --scheduler {address}: a Dask scheduler runs the code it is sent "
+                   "(pickled tasks) and sends code back; connect only to a scheduler you control",
+                   err=True)

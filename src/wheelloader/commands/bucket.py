@@ -28,7 +28,7 @@ def _machine(class_name: str | None, config: Path | None):
         raise InputError(field="--class/--config", value=(class_name, str(config)), allowed="give only one")
     if config is not None:
         return load_machine(config)
-    return load_class(class_name or "5t")
+    return load_class("5t" if class_name is None else class_name)
 
 
 @app.command()

@@ -27,7 +27,7 @@ from typing import Annotated, Any
 import typer
 
 from ..outputs import check_output_dir
-from ._common import print_json, print_table
+from ._common import check_threads, print_json, print_table, warn_scheduler
 
 app = typer.Typer(no_args_is_help=True, help="Calibrate a bulk material from site tests.")
 
@@ -50,6 +50,7 @@ def _scheduler(scheduler: str | None, dask_cluster: str | None):
         if dask_cluster != "local":
             raise InputError(field="--dask-cluster", value=dask_cluster, allowed="'local'")
         return "local"
+    warn_scheduler(scheduler)
     return scheduler
 
 
@@ -149,6 +150,7 @@ def mechanical(
     if method not in METHODS:
         raise InputError(field="--method", value=method, allowed=f"one of {', '.join(METHODS)}")
     check_scale(scale)
+    check_threads(threads)
     check_output_dir(out, "--out")
     if pile_cache is not None:
         check_output_dir(pile_cache, "--pile-cache")

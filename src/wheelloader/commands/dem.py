@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from ._common import print_json, print_table
+from ._common import check_threads, print_json, print_table
 
 app = typer.Typer(help="Discrete-element engine: run and inspect simulations.", no_args_is_help=True)
 
@@ -88,6 +88,7 @@ def settle(
     if count < 1:
         raise InputError(field="--count", value=count, allowed="at least 1 sphere")
     check_particle_memory(count, field="--count")
+    check_threads(threads)
     result = settle_spheres(
         _material(density, poisson, None, youngs_modulus),
         Interaction(restitution, friction, rolling_friction=rolling_friction, rolling_model=rolling_model),

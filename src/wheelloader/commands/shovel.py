@@ -10,7 +10,7 @@ import typer
 
 from ..errors import InputError
 from ..outputs import check_output_dir
-from ._common import console, print_json, print_table
+from ._common import check_threads, console, print_json, print_table, warn_scheduler
 
 app = typer.Typer(help="Shoveling simulation: the bucket driven into a pile (DEM).", no_args_is_help=True)
 
@@ -44,12 +44,7 @@ def _out_dir(path: Path) -> Path:
 
 
 def _threads(threads: int | None) -> int | None:
-    if threads is None:
-        return None
-    cores = os.cpu_count() or 1
-    if not 1 <= threads <= cores:
-        raise InputError(field="--threads", value=threads, allowed=f"1 to {cores} (this machine's cores)")
-    return threads
+    return check_threads(threads)
 
 
 def _inputs(class_name: str, material_file: Path, *pile_options: Any) -> tuple[Any, Any, Any]:
@@ -276,6 +271,7 @@ def table(
     check_output_dir(cache, "--cache")
     if workers < 1:
         raise InputError(field="--workers", value=workers, allowed="at least 1")
+    warn_scheduler(scheduler)
     n_threads = _threads(threads)
     mat = load_bulk_material(material)
     rows = read_measurements(measured if measured is not None else bundled_measurements_path())

@@ -58,6 +58,11 @@ def _rotate_quat(q0, q1, q2, q3, wx, wy, wz, h):
 def kick_drift_spheres(pos, vel, omg, rad, invm, invI, s_force, s_torque, gravity, dt, err, ref, md, T):
     """Half kick with the last forces, then a full drift; flags non-finite or > radius moves.
 
+    Non-finite state is caught here every step at the cost of a few additions: a NaN or
+    infinite force makes the velocity (hence the move) non-finite, and the new position and
+    spin are summed and tested, so a NaN position (which moves by a finite amount) is found
+    as a NaN velocity is.
+
     ``err`` (T, 2): sphere index and kind of the first offending sphere per chunk (-1 if none).
     ``md`` (T,) receives each chunk's largest squared displacement from ``ref`` (the
     positions at the last neighbour build) [m^2], so no separate pass is needed.
@@ -85,16 +90,18 @@ def kick_drift_spheres(pos, vel, omg, rad, invm, invI, s_force, s_torque, gravit
             dy = dt * vy
             dz = dt * vz
             d2 = dx * dx + dy * dy + dz * dz
-            if not (d2 <= rad[i] * rad[i]):
-                if err[t, 0] < 0:
-                    err[t, 0] = i0
-                    err[t, 1] = ERR_NONFINITE if not math.isfinite(d2) else ERR_MOVED_TOO_FAR
             px = pos[i, 0] + dx
             py = pos[i, 1] + dy
             pz = pos[i, 2] + dz
             pos[i, 0] = px
             pos[i, 1] = py
             pos[i, 2] = pz
+            # one sum carries any NaN/inf of the position, move and spin (NaN + x = NaN)
+            chk = d2 + px + py + pz + omg[i, 0] + omg[i, 1] + omg[i, 2]
+            if not (d2 <= rad[i] * rad[i]) or not math.isfinite(chk):
+                if err[t, 0] < 0:
+                    err[t, 0] = i0
+                    err[t, 1] = ERR_NONFINITE if not math.isfinite(chk) else ERR_MOVED_TOO_FAR
             ex = px - ref[i, 0]
             ey = py - ref[i, 1]
             ez = pz - ref[i, 2]
@@ -295,17 +302,19 @@ def count_outside(points, lo, hi, periodic):
 
 
 @njit(parallel=True, cache=True)
-def check_sphere_moves(s_vel, s_rad, dt, err, T):
-    """Flag a sphere whose velocity is non-finite or moves it more than its radius in one step."""
+def check_sphere_moves(s_pos, s_vel, s_rad, dt, err, T):
+    """Flag a sphere whose velocity or position is non-finite or that moves more than its radius
+    in one step (``s_pos`` [m], ``s_vel`` [m/s])."""
     n = s_vel.shape[0]
     for t in prange(T):
         err[t, 0] = -1
         err[t, 1] = 0
         for i in range((n * t) // T, (n * (t + 1)) // T):
             d2 = (s_vel[i, 0] ** 2 + s_vel[i, 1] ** 2 + s_vel[i, 2] ** 2) * dt * dt
-            if not (d2 <= s_rad[i] * s_rad[i]) and err[t, 0] < 0:
+            chk = d2 + s_pos[i, 0] + s_pos[i, 1] + s_pos[i, 2]
+            if (not (d2 <= s_rad[i] * s_rad[i]) or not math.isfinite(chk)) and err[t, 0] < 0:
                 err[t, 0] = i
-                err[t, 1] = ERR_NONFINITE if not math.isfinite(d2) else ERR_MOVED_TOO_FAR
+                err[t, 1] = ERR_NONFINITE if not math.isfinite(chk) else ERR_MOVED_TOO_FAR
 
 
 @njit(cache=True)

@@ -111,7 +111,7 @@ def run_chunk(ctl, sph, bod, tab, planes, cur, spare, work, sensors, meshes, slo
             update_clump_spheres(
                 b_pos, b_vel, b_L, b_q, b_invI, b_omg, b_start, s_off, s_pos, s_vel, s_omg, True, T
             )
-            check_sphere_moves(s_vel, s_rad, dt, err, T)
+            check_sphere_moves(s_pos, s_vel, s_rad, dt, err, T)
         else:
             kick_drift_spheres(
                 s_pos, s_vel, s_omg, s_rad, s_invm, s_invI, s_force, s_torque, gravity, dt, err, s_ref,
@@ -210,8 +210,11 @@ def run_chunk(ctl, sph, bod, tab, planes, cur, spare, work, sensors, meshes, slo
             for t in range(T):
                 err[t, 0] = -1
             for b in range(b_pos.shape[0]):
+                # velocities, angular momenta, positions and orientations of the clumps
                 if not math.isfinite(
                     b_vel[b, 0] + b_vel[b, 1] + b_vel[b, 2] + b_L[b, 0] + b_L[b, 1] + b_L[b, 2]
+                    + b_pos[b, 0] + b_pos[b, 1] + b_pos[b, 2]
+                    + b_q[b, 0] + b_q[b, 1] + b_q[b, 2] + b_q[b, 3]
                 ):
                     err[0, 0] = b_start[b]
                     err[0, 1] = ERR_NONFINITE

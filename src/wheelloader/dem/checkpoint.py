@@ -195,7 +195,13 @@ def load(
     path = Path(path)
     if not path.exists():
         raise InputError(field="path", value=str(path), allowed="the checkpoint file must exist")
-    with h5py.File(path, "r") as f:
+    try:
+        handle = h5py.File(path, "r")
+    except OSError:
+        raise InputError(field="checkpoint", value=str(path), source=str(path),
+                         allowed=f"an HDF5 {CHECKPOINT_FORMAT} checkpoint written by Simulation.save "
+                         "(this file is not HDF5)") from None
+    with handle as f:
         if f.attrs.get("format") != CHECKPOINT_FORMAT:
             raise InputError(
                 field="format",

@@ -203,6 +203,10 @@ def settle_spheres(
             raise InputError(field=name, value=value, allowed="must be > 0")
     from ..resources import check_particle_memory
 
+    if not 2 * radius < min(width, height):
+        raise InputError(field="radius", value=radius,
+                         allowed=f"a sphere smaller than its box: diameter below the width ({width:g} m) "
+                         f"and the fill height ({height:g} m)")
     check_particle_memory(int(count))
     t0 = time.perf_counter()
     sim = Simulation(

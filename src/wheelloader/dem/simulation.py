@@ -11,6 +11,7 @@ Units: SI throughout (m, s, kg, N, Pa, rad).
 from __future__ import annotations
 
 import math
+import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +22,7 @@ import numpy as np
 
 from ..constants import GRAVITY
 from ..errors import InputError, SimulationError
+from ..outputs import failure_folder
 from . import _kernels as K
 from . import checkpoint, diagnostics, integrator, particles
 from . import walls as _walls
@@ -41,7 +43,6 @@ from .reporters import ProgressReporter, Reporter, write_snapshot
 from .walls import ForceHistory, Plane, Wall
 
 __all__ = ["Box", "Plane", "ForceHistory", "Simulation"]
-
 
 
 @dataclass(frozen=True)
@@ -90,6 +91,7 @@ _RIGID_BODY_KEYS = ("pos", "vel", "L", "omg", "force", "torque", "invI", "q", "q
 _RIGID_SPHERE_KEYS = ("off",)
 
 
+
 class Simulation:
     """A DEM simulation: particles (spheres, clumps), walls (planes, meshes), contacts, time loop.
 
@@ -120,8 +122,11 @@ class Simulation:
         Initial overlaps larger than this fraction of the smaller radius are rejected.
     sort_every : int
         Re-sort particles spatially every this many neighbour-list rebuilds (0: never).
-    failure_dir : path or None
-        Where a run that stops on an error saves its checkpoint (None: not saved).
+    failure_dir : path, "auto" or None
+        Where a run that stops on an error saves its checkpoint (None: not saved). ``"auto"``
+        (the default): the folder set by :func:`wheelloader.outputs.failure_checkpoints_in`
+        (the CLI sets it to the command's output folder), else
+        ``<temp dir>/wheelloader-failures``; never the current directory.
     """
 
     def __init__(
@@ -138,7 +143,7 @@ class Simulation:
         threads: int | None = None,
         overlap_tolerance: float = 0.01,
         sort_every: int = 25,
-        failure_dir: str | Path | None = ".",
+        failure_dir: str | Path | None = "auto",
     ) -> None:
         if domain is None:
             domain = Box()
@@ -571,14 +576,18 @@ class Simulation:
         body_idx = int(self._s["body"][idx])
         pid = int(self._b["uid"][body_idx])
         what = (
-            "a non-finite position or velocity"
+            "a non-finite position, velocity, spin, orientation or force"
             if kind == K.ERR_NONFINITE
             else "a move of more than its radius in one step (time step too large or overlap too deep)"
         )
         checkpoint = None
-        if self.failure_dir is not None:
-            path = Path(self.failure_dir) / f"dem_failure_step{step}.h5"
+        folder = self.failure_dir
+        if isinstance(folder, str) and folder == "auto":
+            folder = failure_folder() or Path(tempfile.gettempdir()) / "wheelloader-failures"
+        if folder is not None:
+            path = Path(folder) / f"dem_failure_step{step}.h5"
             try:
+                path.parent.mkdir(parents=True, exist_ok=True)
                 self.save(path)
                 checkpoint = str(path)
             except Exception:  # noqa: BLE001 - the original error matters more than a failed save
