@@ -25,7 +25,7 @@ from typing import Any
 
 SUBPACKAGES = ("bucket", "calibration", "dem", "drivetrain", "empirical", "report", "shovel")
 """The sub-packages of ``wheelloader`` that get a page each."""
-CORE_MODULES = ("config", "constants", "errors", "results", "tables", "validation")
+CORE_MODULES = ("config", "constants", "errors", "outputs", "resources", "results", "tables", "validation")
 """The shared top-level modules, documented together on ``wheelloader.md``."""
 DEFAULT_OUT = Path(__file__).resolve().parents[1] / "docs" / "api"
 

@@ -40,13 +40,13 @@ __all__ = ["ConfigModel", "quantity", "load_yaml", "read_yaml", "parse_yaml", "v
 
 M = TypeVar("M", bound=BaseModel)
 
-#: largest magnitude of any physical number in a config file (SI units): above every real
-#: modulus (steel 2e11 Pa), force or mass of a loader, so only typing errors such as 1e300 fail
 PLAUSIBLE_MAGNITUDE = 1e13
-#: most YAML nodes a file may hold once its aliases are expanded (config files have hundreds)
+"""Largest magnitude of any physical number in a config file (SI units): above every real
+modulus (steel 2e11 Pa), force or mass of a loader, so only typing errors such as 1e300 fail."""
 MAX_YAML_NODES = 100_000
-#: largest YAML file read [bytes]
+"""Most YAML nodes a file may hold once its aliases are expanded (config files have hundreds)."""
 MAX_YAML_BYTES = 4 * 1024 * 1024
+"""Largest YAML file read [bytes]."""
 
 
 def _numeric_kind(annotation: Any) -> str | None:

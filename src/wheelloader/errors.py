@@ -12,9 +12,9 @@ from typing import Any
 
 __all__ = ["InputError", "SimulationError", "describe_bad_value", "short_repr", "MAX_VALUE_CHARS"]
 
-#: longest value shown in an error message (characters); a value is never printed whole, so a
-#: huge or hostile input cannot flood the terminal
 MAX_VALUE_CHARS = 80
+"""Longest value shown in an error message (characters); a value is never printed whole, so a
+huge or hostile input cannot flood the terminal."""
 
 
 def short_repr(value: Any, limit: int = MAX_VALUE_CHARS) -> str:

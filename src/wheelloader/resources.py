@@ -17,10 +17,10 @@ from .errors import InputError
 __all__ = ["physical_memory", "particle_memory_estimate", "check_particle_memory",
            "BYTES_PER_SPHERE", "BASELINE_BYTES"]
 
-#: estimated memory per sphere [bytes] (4x the measured 0.9 KiB: contact-dense piles, spare list)
 BYTES_PER_SPHERE = 4096
-#: interpreter, numba and the compiled kernels [bytes] (measured about 220 MB)
+"""Estimated memory per sphere [bytes] (4x the measured 0.9 KiB: contact-dense piles, spare list)."""
 BASELINE_BYTES = 512 * 1024**2
+"""Interpreter, numba and the compiled kernels [bytes] (measured about 220 MB)."""
 
 
 def physical_memory() -> int | None:

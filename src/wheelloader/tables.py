@@ -27,8 +27,8 @@ from .validation import bounds_text, in_range
 
 __all__ = ["Column", "read_csv", "csv_header", "MAX_CSV_BYTES"]
 
-#: largest CSV file read [bytes] (measurement tables are kilobytes; a time series megabytes)
 MAX_CSV_BYTES = 256 * 1024 * 1024
+"""Largest CSV file read [bytes] (measurement tables are kilobytes; a time series megabytes)."""
 
 
 @dataclass(frozen=True)
