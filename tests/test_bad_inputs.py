@@ -115,6 +115,8 @@ def d(tmp_path_factory) -> Path:
         "meas_missing.csv": "loader,shovel_force_kN,bucket_width_m\n5t,160,2.88\n",
         "meas_ragged.csv": MEAS_HEAD + "5t,160,2.88\n",
         "meas_bom_missing.csv": "\ufeffloader,shovel_force_kN,bucket_width_m\n5t,160,2.88\n",
+        "meas_semicolon.csv": "loader;shovel_force_kN;bucket_width_m;bucket_depth_m\n5t;160;2.88;1.14\n",
+        "meas_headonly.csv": MEAS_HEAD,
         # strokes / wrenches / force CSV
         "strokes_both.csv": STROKES_HEAD + "travel_m,speed_mps\n0,0,0.2,0,1\n1,0,0.2,1,1\n",
         "strokes_back.csv": STROKES_HEAD + "speed_mps\n0,0,0.2,1\n1,0,0.2,1\n0.5,0,0.2,1\n",
@@ -125,6 +127,7 @@ def d(tmp_path_factory) -> Path:
         "force_huge.csv": "distance_m,force_N\n0,0\n0.5,1e300\n",
         "curve_back.csv": "time_s,travel_m,lift_stroke_m,tilt_stroke_m,lift_force_N,tilt_force_N\n"
         "0,0,0,0.2,1,1\n1,0.1,0,0.2,1,1\n0.5,0.2,0,0.2,1,1\n",
+        "meas_latin1.csv": "",
         # STL
         "corrupt.stl": "\x00\x13garbage\x7f" * 30,
         "text.stl": "hello world\n",
@@ -136,6 +139,8 @@ def d(tmp_path_factory) -> Path:
         path = d / name
         if name == "binary.yaml":
             path.write_bytes(b"\xff\xfe\x00garbage")
+        elif name == "meas_latin1.csv":
+            path.write_bytes((MEAS_HEAD + "B\xe9b\xe9,160,2.88,1.14,1.0\n").encode("latin-1"))
         else:
             path.write_text(text, encoding="utf-8")
     _bucket_mesh(d / "mm.stl", scale=1000.0)
@@ -176,7 +181,7 @@ CASES: list[tuple[str, str, str, str, str]] = [
     ("yaml-syntax", "calibrate repose {d}/syntax.yaml", "syntax.yaml", "line 2", "not valid YAML"),
     ("yaml-recursive", "calibrate repose {d}/recursive.yaml", "recursive.yaml", "line 1", "recursive alias"),
     ("yaml-deep", "calibrate repose {d}/deep.yaml", "deep.yaml", "200 levels", "nested"),
-    ("yaml-binary", "calibrate repose {d}/binary.yaml", "binary.yaml", "UnicodeDecodeError", "cannot read"),
+    ("yaml-binary", "calibrate repose {d}/binary.yaml", "binary.yaml", "byte 0", "not UTF-8 text"),
     ("yaml-missing", "calibrate repose {d}/nope.yaml", "nope.yaml", "not found", "not found"),
     ("yaml-directory", "calibrate repose {d}/a_dir", "a_dir", "IsADirectoryError", "cannot read"),
     ("yaml-count-0", "calibrate repose {d}/count0.yaml", "repose_test.count", "0", "allowed [50, 200000]"),
@@ -246,6 +251,27 @@ CASES: list[tuple[str, str, str, str, str]] = [
         "missing column",
     ),  # the BOM is not part of 'loader'
     ("csv-ragged-row", "empirical fit {d}/meas_ragged.csv", "row 1", "3 fields", "the header has 5"),
+    (
+        "csv-semicolons",
+        "empirical fit {d}/meas_semicolon.csv",
+        "meas_semicolon.csv",
+        "'loader;shovel_force_kN",
+        "separated by ';', use commas",
+    ),
+    (
+        "csv-header-only",
+        "empirical fit {d}/meas_headonly.csv",
+        "meas_headonly.csv",
+        "0 data rows",
+        "at least 1 needed",
+    ),
+    (
+        "csv-latin1",
+        "empirical fit {d}/meas_latin1.csv",
+        "meas_latin1.csv",
+        "b'\\xe9'",
+        "save the table as UTF-8",
+    ),
     ("csv-missing-file", "empirical fit {d}/none.csv", "none.csv", "not found", "not found"),
     (
         "strokes-travel-and-speed",
@@ -443,6 +469,13 @@ CASES: list[tuple[str, str, str, str, str]] = [
         "cdt",
     ),
     ("dem-settle-huge-density", "dem settle --density 1e300", "--density", "1e+300", "at most 1e+13"),
+    (
+        "dem-settle-seed-negative",
+        "dem settle --count 10 --seed -1 --vtk {o}",
+        "--seed",
+        "-1",
+        "an integer >= 0",
+    ),
     # ---- bucket ----
     ("bucket-class-empty", "bucket show --class ''", "class", "''", "one of 3t"),
     ("bucket-class-unknown", "bucket show --class 4t", "class", "'4t'", "one of 3t"),
@@ -504,6 +537,21 @@ CASES: list[tuple[str, str, str, str, str]] = [
         "repose_angle_deg",
         "0",
         "> 0",
+    ),
+    (
+        "bulk-workers-0",
+        "calibrate bulk {ore} --repose-angle 38 --workers 0 --out {o}",
+        "--workers",
+        "0",
+        "at least 1 worker",
+    ),
+    ("repose-seed-negative", "calibrate repose {ore} --seed -1", "--seed", "-1", "an integer >= 0"),
+    (
+        "mech-force-negative",
+        "calibrate mechanical {ore} --class 5t --shovel-force-kn -100 --out {o}",
+        "--shovel-force-kn",
+        "-100.0",
+        "(0, 100000) kN",
     ),
     ("repose-count-0", "calibrate repose {ore} --count 0", "count", "0", "allowed [50, 200000]"),
     (

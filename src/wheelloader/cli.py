@@ -136,8 +136,13 @@ def _option_names(callback: Any) -> dict[str, str]:
 
 def _check_numbers(kwargs: dict[str, Any], names: dict[str, str]) -> None:
     """Refuse a non-finite or absurdly large number in any option or argument of the command
-    being run (click parses ``nan`` and ``inf`` as floats), naming the option as typed."""
+    being run (click parses ``nan`` and ``inf`` as floats), and a negative ``--seed`` or a
+    ``--workers`` below 1, naming the option as typed."""
     for key, value in kwargs.items():
+        # a negative seed or worker count is never meant (numpy refuses such a seed deep inside)
+        if key in ("seed", "workers") and isinstance(value, int) and value < (0 if key == "seed" else 1):
+            raise InputError(field=names.get(key, key), value=value,
+                             allowed="an integer >= 0" if key == "seed" else "at least 1 worker")
         values = value if isinstance(value, (list, tuple)) else [value]
         for v in values:
             if isinstance(v, float) and not (math.isfinite(v) and abs(v) <= PLAUSIBLE_MAGNITUDE):

@@ -303,7 +303,11 @@ def read_yaml(path: str | Path) -> Any:
         text = path.read_text(encoding="utf-8-sig")
     except FileNotFoundError:
         raise InputError(f"{path}: file not found") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path}: not UTF-8 text (byte {exc.start} is "
+                         f"{exc.object[exc.start:exc.start + 1]!r}); "
+                         "save the file as UTF-8") from None
+    except (IsADirectoryError, PermissionError) as exc:
         raise InputError(f"{path}: cannot read ({exc.__class__.__name__})") from None
     except OSError as exc:
         raise InputError(f"{path}: cannot read ({exc.strerror or exc.__class__.__name__})") from None

@@ -67,7 +67,11 @@ def _lines(path: Path) -> list[str]:
             return [ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")]
     except FileNotFoundError:
         raise InputError(f"{src}: file not found") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{src}: not UTF-8 text (byte {exc.start} is "
+                         f"{exc.object[exc.start:exc.start + 1]!r}); "
+                         "save the table as UTF-8 CSV") from None
+    except (IsADirectoryError, PermissionError) as exc:
         raise InputError(f"{src}: cannot read ({exc.__class__.__name__})") from None
     except csv.Error as exc:
         raise InputError(f"{src}: not a CSV file ({exc})") from None
@@ -120,8 +124,11 @@ def read_csv(
                              allowed=f"give {a} or {b}, not both")
     for col in columns:
         if col.required and col.name not in header:
+            hint = next((f"; the header is separated by '{sep}', use commas" for sep in ";\t|"
+                         if len(header) == 1 and sep in header[0]), "")
             raise InputError(
-                f"{src}: missing column '{col.name}' (columns present: {short_repr(', '.join(header), 200)})"
+                f"{src}: missing column '{col.name}' (columns present: "
+                f"{short_repr(', '.join(header), 200)}{hint})"
             )
     index = {name: i for i, name in enumerate(header)}
     out: dict[str, list] = {c.name: [] for c in columns}

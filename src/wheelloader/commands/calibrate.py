@@ -151,6 +151,9 @@ def mechanical(
         raise InputError(field="--method", value=method, allowed=f"one of {', '.join(METHODS)}")
     check_scale(scale)
     check_threads(threads)
+    if shovel_force_kn is not None and not 0 < shovel_force_kn < 1e5:
+        raise InputError(field="--shovel-force-kn", value=shovel_force_kn,
+                         allowed="a force in (0, 100000) kN")
     check_output_dir(out, "--out")
     if pile_cache is not None:
         check_output_dir(pile_cache, "--pile-cache")

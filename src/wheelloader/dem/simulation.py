@@ -167,6 +167,8 @@ class Simulation:
             raise InputError(field="overlap_tolerance", value=overlap_tolerance, allowed="must be in [0, 1)")
         self.overlap_tolerance = float(overlap_tolerance)
         self.failure_dir = failure_dir
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise InputError(field="seed", value=seed, allowed="an integer >= 0")
         self.seed = int(seed)
         self._rng = np.random.default_rng(self.seed)
         self.threads = int(threads) if threads is not None else int(numba.get_num_threads())
