@@ -23,9 +23,9 @@ from typer.core import TyperGroup
 
 from . import __version__
 from .commands import bucket, calibrate, dem, empirical, power, shovel
-from .config import PLAUSIBLE_MAGNITUDE
 from .errors import InputError, SimulationError, short_repr
 from .outputs import failure_checkpoints_in
+from .validation import PLAUSIBLE_MAGNITUDE
 
 # (command name, command module, one-line help); explicit imports, so a broken module fails loudly
 COMMAND_GROUPS: list[tuple[str, object, str]] = [

@@ -32,7 +32,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidationInfo, field_validator
 
 from .errors import InputError, short_repr
-from .validation import interval_text
+from .validation import PLAUSIBLE_MAGNITUDE, interval_text
 
 __all__ = ["ConfigModel", "quantity", "load_yaml", "read_yaml", "parse_yaml", "validate_mapping",
            "format_validation_error", "dump_yaml", "PLAUSIBLE_MAGNITUDE", "MAX_YAML_NODES",
@@ -40,9 +40,6 @@ __all__ = ["ConfigModel", "quantity", "load_yaml", "read_yaml", "parse_yaml", "v
 
 M = TypeVar("M", bound=BaseModel)
 
-PLAUSIBLE_MAGNITUDE = 1e13
-"""Largest magnitude of any physical number in a config file (SI units): above every real
-modulus (steel 2e11 Pa), force or mass of a loader, so only typing errors such as 1e300 fail."""
 MAX_YAML_NODES = 100_000
 """Most YAML nodes a file may hold once its aliases are expanded (config files have hundreds)."""
 MAX_YAML_BYTES = 4 * 1024 * 1024
@@ -227,7 +224,8 @@ class _YamlRefused(Exception):
     """A YAML document refused before or while it is built (the message says why)."""
 
 
-_PLAIN_TAGS = frozenset(_SafeLoader.yaml_constructors) - {None}
+# merge keys (``<<: *base``) are plain YAML too; their expansion is bounded like any alias
+_PLAIN_TAGS = (frozenset(_SafeLoader.yaml_constructors) - {None}) | {"tag:yaml.org,2002:merge"}
 
 
 def _tag_text(tag: str) -> str:

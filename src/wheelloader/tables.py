@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputError, short_repr
-from .validation import bounds_text, in_range
+from .validation import PLAUSIBLE_MAGNITUDE, bounds_text, in_range
 
 __all__ = ["Column", "read_csv", "csv_header", "MAX_CSV_BYTES"]
 
@@ -49,11 +49,16 @@ class Column:
         if self.text:
             return "a non-empty text"
         rng = bounds_text(self.gt, self.ge, self.lt, self.le)
-        return f"expected {rng}" + (f" [{self.unit}]" if self.unit else "")
+        text = f"expected {rng}" + (f" [{self.unit}]" if self.unit else "")
+        if self.lt is None and self.le is None:
+            text += f", at most {PLAUSIBLE_MAGNITUDE:g} in magnitude"
+        return text
 
     def check(self, value: float) -> bool:
-        """True if ``value`` is finite and within the column's range."""
-        return in_range(value, gt=self.gt, ge=self.ge, lt=self.lt, le=self.le)
+        """True if ``value`` is finite, within the column's range and at most
+        :data:`~wheelloader.validation.PLAUSIBLE_MAGNITUDE` in magnitude."""
+        return in_range(value, gt=self.gt, ge=self.ge, lt=self.lt, le=self.le) and (
+            abs(value) <= PLAUSIBLE_MAGNITUDE)
 
 
 def _lines(path: Path) -> list[str]:

@@ -13,7 +13,12 @@ from typing import Any
 
 from .errors import InputError
 
-__all__ = ["in_range", "interval_text", "bounds_text", "check_range"]
+__all__ = ["in_range", "interval_text", "bounds_text", "check_range", "PLAUSIBLE_MAGNITUDE"]
+
+PLAUSIBLE_MAGNITUDE = 1e13
+"""Largest magnitude of any physical number read from a file or the command line (SI units):
+above every real modulus (steel 2e11 Pa), force or mass of a loader, so only typing errors
+such as 1e300 fail."""
 
 
 def in_range(
