@@ -169,3 +169,14 @@ def test_fixed_base_angle_of_a_triangular_ridge(angle: float) -> None:
     )
     assert abs(m.fixed_base_angle_deg - angle) < 0.3, m.fixed_base_angle_deg
     assert abs(m.angle_deg - angle) < 0.3, m.angle_deg
+
+
+def test_too_small_a_pile_says_so_and_how_to_fix_it():
+    # a 27-sphere mound: 3 stacked in the middle, rings of 8 and 16 around; each of the 8 sectors
+    # holds 3 flank points, fewer than the 4 a slope fit needs
+    a8, a16 = np.arange(8) * np.pi / 4 + 0.1, np.arange(16) * np.pi / 8 + 0.05
+    pts = np.vstack([[[0, 0, 0.005], [0, 0, 0.015], [0, 0, 0.025]],
+                     np.column_stack([0.01 * np.cos(a8), 0.01 * np.sin(a8), np.full(8, 0.012)]),
+                     np.column_stack([0.02 * np.cos(a16), 0.02 * np.sin(a16), np.full(16, 0.005)])])
+    with pytest.raises(InputError, match="give more particles .--count"):
+        measure_repose_angle(pts, 0.005)

@@ -248,3 +248,11 @@ def test_failure_checkpoint_goes_to_the_runs_folder_not_the_cwd(glass, tmp_path,
     assert info.value.checkpoint == str(tmp_path / "out" / "dem_failure_step0.h5")
     assert (tmp_path / "out" / "dem_failure_step0.h5").is_file()
     assert not list(tmp_path.glob("*.h5"))  # nothing in the current directory
+
+
+def test_a_file_that_is_not_hdf5_is_refused_as_a_checkpoint(tmp_path):
+    path = tmp_path / "state.h5"
+    path.write_text("positions,velocities\n1,2\n")
+    with pytest.raises(InputError, match="is not HDF5") as info:
+        dem.Simulation.load(path)
+    assert str(path) in str(info.value)

@@ -246,7 +246,7 @@ def run_repose_from_config(
     seed-to-seed scatter of one pile is the noise of a calibration; averaging n piles
     divides it by sqrt(n). One replicate is the plain test with ``seed``.
     """
-    n = int(replicates or cfg.repose_test.replicates)
+    n = int(cfg.repose_test.replicates if replicates is None else replicates)
     if n < 1:
         raise InputError(field="replicates", value=replicates, allowed=">= 1 realization")
     # validated like the file's own values (0 is a count, not "use the file's")
