@@ -820,3 +820,23 @@ def test_help_keeps_units_in_square_brackets() -> None:
     result = CliRunner().invoke(app, ["dem", "settle", "--help"])
     assert result.exit_code == 0
     assert "Sphere radius [m]" in result.stdout and "Density [kg/m^3]" in result.stdout
+
+
+def test_memory_estimate_refuses_what_cannot_fit_and_passes_real_runs() -> None:
+    from wheelloader.errors import InputError
+    from wheelloader.resources import (
+        BASELINE_BYTES,
+        BYTES_PER_SPHERE,
+        check_particle_memory,
+        physical_memory,
+    )
+
+    total = physical_memory()
+    assert total is not None and total > 1024**3  # os.sysconf reads it on Linux
+    fits = (total - BASELINE_BYTES) // BYTES_PER_SPHERE
+    assert check_particle_memory(fits) == fits  # the largest count that fits passes
+    assert check_particle_memory(200_000) == 200_000  # the largest repose test of a material file
+    with pytest.raises(InputError, match="GiB of memory"):
+        check_particle_memory(fits + 1)
+    with pytest.raises(InputError, match="GiB of memory"):  # clumps count every sphere
+        check_particle_memory(fits // 3 + 1, spheres_per_particle=3)

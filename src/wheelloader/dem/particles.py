@@ -434,18 +434,19 @@ def fill(
         unit_volume = template.volume
     if not isinstance(dist, SizeDistribution):
         dist = Constant(float(dist))
+    from ..resources import check_particle_memory
+
+    per = len(template.radii) if template is not None and hasattr(template, "radii") else 1
     if count is not None:
         if int(count) < 1:
             raise InputError(field="count", value=count, allowed="must be >= 1")
-        from ..resources import check_particle_memory
-
-        per = len(template.radii) if template is not None and hasattr(template, "radii") else 1
         check_particle_memory(int(count), spheres_per_particle=per)
         sizes = dist.sample(int(count), rng)
     else:
         if not (float(volume) > 0.0):
             raise InputError(field="volume", value=volume, allowed="must be > 0 m^3")
         _, sizes = count_for_volume(dist, unit_volume, float(volume), rng, return_sizes=True)
+        check_particle_memory(int(sizes.size), field="volume (particles for it)", spheres_per_particle=per)
     bounding = sizes * (template.bounding_radius if template is not None else 1.0)
     pos, idx = random_loose_packing(
         region,
