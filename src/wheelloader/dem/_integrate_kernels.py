@@ -96,9 +96,10 @@ def kick_drift_spheres(pos, vel, omg, rad, invm, invI, s_force, s_torque, gravit
             pos[i, 0] = px
             pos[i, 1] = py
             pos[i, 2] = pz
-            # one sum carries any NaN/inf of the position, move and spin (NaN + x = NaN)
-            chk = d2 + px + py + pz + omg[i, 0] + omg[i, 1] + omg[i, 2]
-            if not (d2 <= rad[i] * rad[i]) or not math.isfinite(chk):
+            # 0 * x is 0 for finite x and NaN for NaN/inf, so one test (the move's) also catches
+            # a non-finite position or spin; for finite state chk == d2 exactly
+            chk = d2 + 0.0 * (px + py + pz + omg[i, 0] + omg[i, 1] + omg[i, 2])
+            if not (chk <= rad[i] * rad[i]):
                 if err[t, 0] < 0:
                     err[t, 0] = i0
                     err[t, 1] = ERR_NONFINITE if not math.isfinite(chk) else ERR_MOVED_TOO_FAR
@@ -311,8 +312,8 @@ def check_sphere_moves(s_pos, s_vel, s_rad, dt, err, T):
         err[t, 1] = 0
         for i in range((n * t) // T, (n * (t + 1)) // T):
             d2 = (s_vel[i, 0] ** 2 + s_vel[i, 1] ** 2 + s_vel[i, 2] ** 2) * dt * dt
-            chk = d2 + s_pos[i, 0] + s_pos[i, 1] + s_pos[i, 2]
-            if (not (d2 <= s_rad[i] * s_rad[i]) or not math.isfinite(chk)) and err[t, 0] < 0:
+            chk = d2 + 0.0 * (s_pos[i, 0] + s_pos[i, 1] + s_pos[i, 2])  # NaN if a position is NaN
+            if not (chk <= s_rad[i] * s_rad[i]) and err[t, 0] < 0:
                 err[t, 0] = i
                 err[t, 1] = ERR_NONFINITE if not math.isfinite(chk) else ERR_MOVED_TOO_FAR
 
