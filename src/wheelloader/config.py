@@ -46,19 +46,32 @@ MAX_YAML_BYTES = 4 * 1024 * 1024
 """Largest YAML file read [bytes]."""
 
 
-def _numeric_kind(annotation: Any) -> str | None:
-    """``"scalar"`` for float/int (optionally ``| None``), ``"sequence"`` for a list or tuple of
-    them, else None (booleans, text, models and unions with text are not numeric)."""
+def _check_typed(annotation: Any, value: Any) -> None:
+    """Apply :func:`_check_number` wherever ``annotation`` asks for a float or an int: the
+    value itself, the items of a list or tuple, the values of a dict, an Optional's content.
+    Unions with text, booleans or models are left to pydantic."""
+    if value is None:
+        return
     if annotation in (float, int):
-        return "scalar"
+        _check_number(value)
+        return
     origin = typing.get_origin(annotation)
-    args = [a for a in typing.get_args(annotation) if a is not type(None) and a is not Ellipsis]
+    args = typing.get_args(annotation)
     if origin in (typing.Union, types.UnionType):
-        kinds = {_numeric_kind(a) for a in args}
-        return kinds.pop() if len(kinds) == 1 else None
-    if origin in (list, tuple) and args and all(a in (float, int) for a in args):
-        return "sequence"
-    return None
+        rest = [a for a in args if a is not type(None)]
+        if len(rest) == 1:
+            _check_typed(rest[0], value)
+    elif origin in (list, tuple) and isinstance(value, (list, tuple)):
+        items = [a for a in args if a is not Ellipsis]
+        if origin is tuple and Ellipsis not in args and len(items) == len(value):
+            for a, v in zip(items, value, strict=True):
+                _check_typed(a, v)
+        elif len(items) == 1:
+            for v in value:
+                _check_typed(items[0], v)
+    elif origin is dict and isinstance(value, dict) and len(args) == 2:
+        for v in value.values():
+            _check_typed(args[1], v)
 
 
 def _check_number(value: Any) -> None:
@@ -74,7 +87,7 @@ def _check_number(value: Any) -> None:
 class ConfigModel(BaseModel):
     """Base of all config models: extra keys forbidden, values validated on assignment.
 
-    Numeric fields (``float``, ``int``, optional or in a list) are strict: booleans and text
+    Numeric fields (``float``, ``int``, optional, in a list, tuple or dict) are strict: booleans and text
     (YAML ``true``, ``'3200'``) are refused, and so are NaN, infinities and magnitudes above
     :data:`PLAUSIBLE_MAGNITUDE`; an int is accepted where a float belongs.
     """
@@ -85,14 +98,8 @@ class ConfigModel(BaseModel):
     @classmethod
     def _strict_numbers(cls, value: Any, info: ValidationInfo) -> Any:
         field = cls.model_fields.get(info.field_name or "")
-        if field is None or value is None:
-            return value
-        kind = _numeric_kind(field.annotation)
-        if kind == "scalar":
-            _check_number(value)
-        elif kind == "sequence" and isinstance(value, (list, tuple)):
-            for item in value:
-                _check_number(item)
+        if field is not None:
+            _check_typed(field.annotation, value)
         return value
 
 

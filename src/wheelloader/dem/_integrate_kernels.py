@@ -59,8 +59,8 @@ def kick_drift_spheres(pos, vel, omg, rad, invm, invI, s_force, s_torque, gravit
     """Half kick with the last forces, then a full drift; flags non-finite or > radius moves.
 
     Non-finite state is caught here every step at the cost of a few additions: a NaN or
-    infinite force makes the velocity (hence the move) non-finite, and the new position and
-    spin are summed and tested, so a NaN position (which moves by a finite amount) is found
+    infinite force makes the velocity (hence the move) non-finite, and the new position is
+    folded into the move's test, so a NaN position (which moves by a finite amount) is found
     as a NaN velocity is.
 
     ``err`` (T, 2): sphere index and kind of the first offending sphere per chunk (-1 if none).
@@ -97,8 +97,9 @@ def kick_drift_spheres(pos, vel, omg, rad, invm, invI, s_force, s_torque, gravit
             pos[i, 1] = py
             pos[i, 2] = pz
             # 0 * x is 0 for finite x and NaN for NaN/inf, so one test (the move's) also catches
-            # a non-finite position or spin; for finite state chk == d2 exactly
-            chk = d2 + 0.0 * (px + py + pz + omg[i, 0] + omg[i, 1] + omg[i, 2])
+            # a non-finite position; for finite state chk == d2 exactly (spins and velocities
+            # are tested after the second half kick, forces enter through the velocity)
+            chk = d2 + 0.0 * (px + py + pz)
             if not (chk <= rad[i] * rad[i]):
                 if err[t, 0] < 0:
                     err[t, 0] = i0
