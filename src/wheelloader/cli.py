@@ -3,8 +3,13 @@
 Each capability has its command group in ``wheelloader/commands/<name>.py``
 exposing a ``typer.Typer`` called ``app``; this module mounts them. User errors
 (:class:`~wheelloader.errors.InputError`) become one line on stderr and exit
-code 2, never a traceback. Quantities are converted to engineering units (kN,
-kW, degrees) here and in the reports only.
+code 2, never a traceback; so do click's own refusals (an unknown option, a bad
+integer) and running out of memory. Every command is wrapped once: a non-finite or
+implausibly large float option, a negative seed or fewer than one worker is refused
+before it runs, and a DEM failure checkpoint goes to its output folder. An
+interrupt (Ctrl-C, SIGTERM in a sweep) exits with 128 + the signal number.
+Quantities are converted to engineering units (kN, kW, degrees) here and in the
+reports only.
 """
 
 from __future__ import annotations
@@ -73,8 +78,10 @@ class _UserErrorGroup(TyperGroup):
             import signal
 
             signum = getattr(exc, "signum", signal.SIGINT)
-            typer.echo(f"interrupted ({signal.Signals(signum).name}): finished runs are saved; "
-                       "run the same command again to resume", err=True)
+            sweep = hasattr(exc, "signum")  # a sweep's SweepInterrupted: its store is consistent
+            typer.echo(f"interrupted ({signal.Signals(signum).name})" + (
+                ": finished runs are saved; run the same command again to resume" if sweep else ""),
+                err=True)
             ctx.exit(128 + int(signum))
 
 

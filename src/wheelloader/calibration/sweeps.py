@@ -308,22 +308,24 @@ def _pool_worker_init(threads: int) -> None:
 
 
 class _SignalsAsInterrupt:
-    """While active (main thread only), SIGTERM raises :class:`SweepInterrupted` like SIGINT."""
+    """While installed (main thread only), SIGTERM raises :class:`SweepInterrupted` like SIGINT."""
 
-    def __enter__(self) -> _SignalsAsInterrupt:
+    def __init__(self) -> None:
         self._old: dict[int, Any] = {}
+
+    def install(self) -> None:
         if threading.current_thread() is threading.main_thread():
             for signum in (signal.SIGTERM, signal.SIGINT):
                 self._old[signum] = signal.signal(signum, self._raise)
-        return self
 
     @staticmethod
     def _raise(signum: int, frame: Any) -> None:
         raise SweepInterrupted(signum)
 
-    def __exit__(self, *exc: Any) -> None:
+    def restore(self) -> None:
         for signum, handler in self._old.items():
             signal.signal(signum, handler)
+        self._old.clear()
 
 
 @dataclass(frozen=True)
@@ -464,7 +466,7 @@ def run_sweep(
 
     guard = _SignalsAsInterrupt()
     try:
-        guard.__enter__()
+        guard.install()
         if scheduler is not None:
             _run_dask(pending, simulator, scheduler, n_workers, threads, finish)
         elif n_workers == 1:
@@ -476,7 +478,7 @@ def run_sweep(
         else:
             _run_pool(pending, simulator, n_workers, threads, finish)
     finally:
-        guard.__exit__()
+        guard.restore()
         bar.close()
         with _deferred_signals():  # a second signal must not leave a half-written table
             store.write_table()
