@@ -35,6 +35,7 @@ BOMB = (
 )
 
 FILES = {
+    "curve": CURVE,
     "ore": ORE,
     "loader": LOADER,
     "strokes": STROKES,
@@ -123,6 +124,9 @@ def d(tmp_path_factory) -> Path:
         "strokes_neg.csv": STROKES_HEAD + "speed_mps\n0,-0.1,0.2,1\n1,0,0.2,1\n",
         "strokes_long.csv": STROKES_HEAD + "speed_mps\n0,9.0,0.2,1\n1,0,0.2,1\n",
         "wrench_missing.csv": STROKES_HEAD + "fx_N\n0,0,0.2,1\n1,0,0.2,1\n",
+        "wrench_huge.csv": STROKES_HEAD + "fx_N,fz_N,my_Nm\n0,0,0.2,1e300,0,0\n1,0,0.2,1,1,1\n",
+        "strokes_time_huge.csv": STROKES_HEAD + "speed_mps\n0,0,0.2,1\n1e300,0,0.2,1\n",
+        "pile_nested_inf.yaml": "pile:\n  height: .inf\n",
         "force_neg.csv": "distance_m,force_N\n0,0\n0.5,-100\n",
         "force_huge.csv": "distance_m,force_N\n0,0\n0.5,1e300\n",
         "curve_back.csv": "time_s,travel_m,lift_stroke_m,tilt_stroke_m,lift_force_N,tilt_force_N\n"
@@ -191,6 +195,13 @@ CASES: list[tuple[str, str, str, str, str]] = [
         "pile_dup.yaml",
         "'height'",
         "each key may appear once",
+    ),
+    (
+        "pile-nested-inf",
+        "shovel pile --material {ore} --pile {d}/pile_nested_inf.yaml --cache {o}",
+        "pile_nested_inf.yaml",
+        "'inf'",
+        "expected a finite number",
     ),
     (
         "pile-bool",
@@ -307,6 +318,27 @@ CASES: list[tuple[str, str, str, str, str]] = [
         "fz_N",
         "columns present",
         "missing column",
+    ),
+    (
+        "wrenches-1e300",
+        "bucket forces {d}/wrench_huge.csv --out {o}/f.csv",
+        "fx_N",
+        "1e+300",
+        "at most 1e+13 in magnitude",
+    ),
+    (
+        "strokes-time-1e300",
+        "bucket trajectory {d}/strokes_time_huge.csv --out {o}/m.csv",
+        "time_s",
+        "1e+300",
+        "at most 1e+13 in magnitude",
+    ),
+    (
+        "curves-given-twice",
+        "calibrate mechanical {ore} --class 5t --measured {curve} --measured {curve} --out {o}",
+        "--measured",
+        "5t_repeat1.csv",
+        "each repeat's file once",
     ),
     ("force-negative", "power shovel --force {d}/force_neg.csv", "force_N", "-100", ">= 0"),
     ("force-1e300", "power shovel --force {d}/force_huge.csv", "force_N", "1e+300", "< 1e+09"),
@@ -564,6 +596,13 @@ CASES: list[tuple[str, str, str, str, str]] = [
     ("repose-method", "calibrate repose {ore} --method sideways", "method", "'sideways'", "lifted_cylinder"),
     ("screen-count-10", "calibrate screen {ore} --count 10 --out {o}", "--count", "10", "50 to 200000"),
     (
+        "bulk-scheduler-http",
+        "calibrate bulk {ore} --repose-angle 38 --scheduler http://x:1 --out {o}",
+        "--scheduler",
+        "'http://x:1'",
+        "tcp://host:port",
+    ),
+    (
         "mech-class",
         "calibrate mechanical {ore} --class 4t --shovel-force-kn 100 --out {o}",
         "class",
@@ -607,7 +646,8 @@ CASES: list[tuple[str, str, str, str, str]] = [
         "'median'",
         "'relative' or 'absolute'",
     ),
-    ("fit-k-0", "empirical fit {meas} --k 0", "k", "0", "(0, 10]"),
+    ("fit-k-0", "empirical fit {meas} --k 0", "k", "0", "[0.001, 10]"),
+    ("fit-k-tiny", "empirical fit {meas} --k 1e-300", "k", "1e-300", "[0.001, 10]"),  # L^1.25 underflows
     (
         "predict-K-1e300",
         "empirical predict --K 1e300 --k 1 --bucket-width 2 --bucket-depth 1",

@@ -187,6 +187,12 @@ def read_curves(paths: Sequence[str | Path] | str | Path, machine: Any | None = 
     if isinstance(paths, (str, Path)):
         paths = [paths]
     files = [Path(p) for p in paths]
+    seen: set[Path] = set()
+    for f in files:
+        if f.resolve() in seen:
+            raise InputError(field="--measured", value=str(f),
+                             allowed="each repeat's file once (given twice, its curve would count double)")
+        seen.add(f.resolve())
     if not files:
         raise InputError(field="paths", value=[], allowed="one CSV file per repeat of the test, at least one")
     runs = [_read_one(p, machine) for p in files]

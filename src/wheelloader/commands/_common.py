@@ -13,7 +13,7 @@ from rich.table import Table
 
 from ..results import to_jsonable
 
-__all__ = ["print_json", "print_table", "to_jsonable", "console", "check_threads", "warn_scheduler"]
+__all__ = ["print_json", "print_table", "to_jsonable", "console", "check_threads", "check_scheduler"]
 
 console = Console()
 
@@ -48,8 +48,15 @@ def check_threads(threads: int | None, option: str = "--threads") -> int | None:
     return threads
 
 
-def warn_scheduler(address: str | None) -> None:
-    """One line on stderr when a remote Dask scheduler is given: it runs the code it is sent."""
+def check_scheduler(address: str | None) -> None:
+    """Refuse a ``--scheduler`` that is not a Dask address; for a remote one, one warning line on
+    stderr: a Dask scheduler runs the code it is sent."""
+    from ..errors import InputError
+
+    if address is not None and address != "local" and not address.startswith(
+            ("tcp://", "tls://", "inproc://")):
+        raise InputError(field="--scheduler", value=address,
+                         allowed="a Dask scheduler address: tcp://host:port, tls://host:port or inproc://")
     if address and address != "local":
         typer.echo(f"warning: --scheduler {address}: a Dask scheduler runs the code it is sent "
                    "(pickled tasks) and sends code back; connect only to a scheduler you control",

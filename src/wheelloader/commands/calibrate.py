@@ -27,7 +27,7 @@ from typing import Annotated, Any
 import typer
 
 from ..outputs import check_output_dir
-from ._common import check_threads, print_json, print_table, warn_scheduler
+from ._common import check_scheduler, check_threads, print_json, print_table
 
 app = typer.Typer(no_args_is_help=True, help="Calibrate a bulk material from site tests.")
 
@@ -50,7 +50,7 @@ def _scheduler(scheduler: str | None, dask_cluster: str | None):
         if dask_cluster != "local":
             raise InputError(field="--dask-cluster", value=dask_cluster, allowed="'local'")
         return "local"
-    warn_scheduler(scheduler)
+    check_scheduler(scheduler)
     return scheduler
 
 

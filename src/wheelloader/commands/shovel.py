@@ -10,7 +10,7 @@ import typer
 
 from ..errors import InputError
 from ..outputs import check_output_dir
-from ._common import check_threads, console, print_json, print_table, warn_scheduler
+from ._common import check_scheduler, check_threads, console, print_json, print_table
 
 app = typer.Typer(help="Shoveling simulation: the bucket driven into a pile (DEM).", no_args_is_help=True)
 
@@ -271,7 +271,7 @@ def table(
     check_output_dir(cache, "--cache")
     if workers < 1:
         raise InputError(field="--workers", value=workers, allowed="at least 1")
-    warn_scheduler(scheduler)
+    check_scheduler(scheduler)
     n_threads = _threads(threads)
     mat = load_bulk_material(material)
     rows = read_measurements(measured if measured is not None else bundled_measurements_path())

@@ -62,13 +62,18 @@ _UPPER = {"K": 1e3, "K_textbook": 1e3 / TEXTBOOK_K_SCALE, "k": 10.0, "insertion_
           "bucket_width": 20.0, "bucket_depth": 10.0, "shovel_force": 1e8,
           "insertion_depth_cm": 1e3, "bucket_width_cm": 2e3}
 
+#: plausible lower bounds (else > 0): an insertion depth below 0.1 % of the bucket depth is no
+#: pass, and its L^1.25 underflows the fit
+_LOWER = {"k": 1e-3}
+
 
 def _positive(name: str, value: float, unit: str) -> float:
     try:
         number = float(value)
     except (TypeError, ValueError):
         number = value  # check_range names it
-    return check_range(name, number, gt=0.0, le=_UPPER.get(name), unit=unit)
+    low = _LOWER.get(name)
+    return check_range(name, number, gt=None if low else 0.0, ge=low, le=_UPPER.get(name), unit=unit)
 
 
 def shovel_force(K: float, insertion_depth: float, bucket_width: float) -> float:
