@@ -10,6 +10,7 @@ seconds. A final probe checks that a 400-byte alias bomb fails in well under a s
 
 from __future__ import annotations
 
+import os
 import time
 from pathlib import Path
 
@@ -151,6 +152,7 @@ def d(tmp_path_factory) -> Path:
     _bucket_mesh(d / "open.stl", open_floor=True)
     _bucket_mesh(d / "bucket.stl")
     (d / "a_dir").mkdir()
+    os.mkfifo(d / "fifo.yaml")  # reading it would block forever
     return d
 
 
@@ -196,6 +198,9 @@ CASES: list[tuple[str, str, str, str, str]] = [
         "'height'",
         "each key may appear once",
     ),
+    ("yaml-device", "calibrate repose /dev/zero", "/dev/zero", "a device", "give a YAML file"),
+    ("yaml-fifo", "calibrate repose {d}/fifo.yaml", "fifo.yaml", "a pipe", "give a YAML file"),
+    ("csv-device", "empirical fit /dev/zero", "/dev/zero", "a device", "give a CSV file"),
     (
         "pile-nested-inf",
         "shovel pile --material {ore} --pile {d}/pile_nested_inf.yaml --cache {o}",

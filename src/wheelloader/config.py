@@ -302,6 +302,9 @@ def read_yaml(path: str | Path) -> Any:
     """
     path = Path(path)
     try:
+        if path.exists() and not path.is_file() and not path.is_dir():
+            # a pipe or a device (/dev/zero) would block or never end
+            raise InputError(f"{path}: not a regular file (a pipe or a device); give a YAML file")
         if path.stat().st_size > MAX_YAML_BYTES:
             raise InputError(f"{path}: file is {path.stat().st_size} bytes, a config file may have at "
                              f"most {MAX_YAML_BYTES}")

@@ -65,6 +65,9 @@ def _lines(path: Path) -> list[str]:
     """The data lines of ``path`` (BOM stripped; blank and ``#`` comment lines dropped)."""
     src = str(path)
     try:
+        if path.exists() and not path.is_file() and not path.is_dir():
+            # a pipe or a device (/dev/zero) would block or never end
+            raise InputError(f"{src}: not a regular file (a pipe or a device); give a CSV file")
         size = path.stat().st_size
         if size > MAX_CSV_BYTES:
             raise InputError(f"{src}: file is {size} bytes, at most {MAX_CSV_BYTES} are read")
