@@ -153,6 +153,9 @@ def d(tmp_path_factory) -> Path:
     _bucket_mesh(d / "bucket.stl")
     (d / "a_dir").mkdir()
     os.mkfifo(d / "fifo.yaml")  # reading it would block forever
+    (d / "dangling").symlink_to(d / "no-such-target")
+    (d / "loop_a").symlink_to(d / "loop_b")
+    (d / "loop_b").symlink_to(d / "loop_a")
     return d
 
 
@@ -197,6 +200,27 @@ CASES: list[tuple[str, str, str, str, str]] = [
         "pile_dup.yaml",
         "'height'",
         "each key may appear once",
+    ),
+    (
+        "out-dangling-link",
+        "bucket show --out {d}/dangling",
+        "--out",
+        "dangling",
+        "broken or looping symbolic",
+    ),
+    (
+        "out-below-dangling-link",
+        "dem settle --count 10 --vtk {d}/dangling/vtk",
+        "--vtk",
+        "dangling/vtk",
+        "broken or looping symbolic",
+    ),
+    (
+        "out-looping-link",
+        "bucket trajectory {strokes} --out {d}/loop_a",
+        "--out",
+        "loop_a",
+        "looping symbolic",
     ),
     ("yaml-device", "calibrate repose /dev/zero", "/dev/zero", "a device", "give a YAML file"),
     ("yaml-fifo", "calibrate repose {d}/fifo.yaml", "fifo.yaml", "a pipe", "give a YAML file"),

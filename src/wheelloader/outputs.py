@@ -6,7 +6,8 @@ CSV) calls :func:`check_output_file`. Both refuse, with one
 :class:`~wheelloader.errors.InputError` naming the option and the path:
 
 * a folder path that is an existing file, or a file path that is an existing folder;
-* a path below an existing file (its parent cannot be a folder);
+* a path below an existing file (its parent cannot be a folder), a broken or looping
+  symbolic link;
 * a place that cannot be written (the nearest existing folder is not writable).
 
 Missing parent folders are allowed: the writers create them (``mkdir -p``). Nothing is
@@ -30,16 +31,25 @@ from .errors import InputError
 __all__ = ["check_output_dir", "check_output_file", "failure_checkpoints_in", "failure_folder"]
 
 
-def _nearest_existing(path: Path) -> Path:
+def _nearest_existing(path: Path, option: str, given: Path) -> Path:
     current = path
     while not current.exists() and current != current.parent:
+        _check_link(current, option, given)  # a broken link on the way cannot become a folder
         current = current.parent
     return current
 
 
+def _check_link(path: Path, option: str, given: Path | None = None) -> None:
+    """A symbolic link whose target is missing or loops cannot be written through."""
+    if os.path.lexists(path) and not path.exists():
+        where = "" if given is None else f" ({path} is one)"
+        raise InputError(field=option, value=str(given or path),
+                         allowed=f"a path not through a broken or looping symbolic link{where}")
+
+
 def _check_creatable(path: Path, option: str, what: str) -> None:
     """``path`` does not exist: its nearest existing ancestor must be a writable folder."""
-    base = _nearest_existing(path.absolute().parent)
+    base = _nearest_existing(path.absolute().parent, option, path)
     if not base.is_dir():
         raise InputError(field=option, value=str(path),
                          allowed=f"{what} whose parent is a folder ({base} is a file)")
@@ -56,6 +66,7 @@ def check_output_dir(path: str | Path, option: str) -> Path:
     path = Path(path)
     if str(path).strip() == "":
         raise InputError(field=option, value=str(path), allowed="a folder path (not empty)")
+    _check_link(path, option)
     if path.exists():
         if not path.is_dir():
             raise InputError(field=option, value=str(path), allowed="a folder (this is a file)")
@@ -76,6 +87,7 @@ def check_output_file(path: str | Path, option: str, suffix: str | None = None) 
     path = Path(path)
     if str(path).strip() == "" or path.name in ("", ".", ".."):
         raise InputError(field=option, value=str(path), allowed="a file path")
+    _check_link(path, option)
     if path.is_dir():
         raise InputError(field=option, value=str(path),
                          allowed=f"a file path{f' ending in {suffix}' if suffix else ''} (this is a folder)")
