@@ -5,7 +5,11 @@ required or optional, text or number). :func:`read_csv` returns the columns as
 numpy arrays (text columns as lists of str) and raises
 :class:`~wheelloader.errors.InputError` for an empty file, a missing column, a
 non-numeric or non-finite cell, or a value out of range, naming the file, the
-row number (1-based data rows, header excluded) and the column.
+row number (1-based data rows, header excluded) and the column. It is the one CSV
+reader of the package: a UTF-8 byte-order mark (as Excel writes it) is stripped,
+a header naming a column twice is refused, rows keyed by ``key`` columns may not
+repeat (a duplicate or a conflicting row is refused, naming both rows), and columns
+that exclude each other (``exclusive``) may not both be present.
 """
 
 from __future__ import annotations
@@ -18,10 +22,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
-from .validation import bounds_text, in_range
+from .errors import InputError, short_repr
+from .validation import PLAUSIBLE_MAGNITUDE, bounds_text, in_range
 
-__all__ = ["Column", "read_csv"]
+__all__ = ["Column", "read_csv", "csv_header", "MAX_CSV_BYTES"]
+
+MAX_CSV_BYTES = 256 * 1024 * 1024
+"""Largest CSV file read [bytes] (measurement tables are kilobytes; a time series megabytes)."""
 
 
 @dataclass(frozen=True)
@@ -42,11 +49,48 @@ class Column:
         if self.text:
             return "a non-empty text"
         rng = bounds_text(self.gt, self.ge, self.lt, self.le)
-        return f"expected {rng}" + (f" [{self.unit}]" if self.unit else "")
+        text = f"expected {rng}" + (f" [{self.unit}]" if self.unit else "")
+        if self.lt is None and self.le is None:
+            text += f", at most {PLAUSIBLE_MAGNITUDE:g} in magnitude"
+        return text
 
     def check(self, value: float) -> bool:
-        """True if ``value`` is finite and within the column's range."""
-        return in_range(value, gt=self.gt, ge=self.ge, lt=self.lt, le=self.le)
+        """True if ``value`` is finite, within the column's range and at most
+        :data:`~wheelloader.validation.PLAUSIBLE_MAGNITUDE` in magnitude."""
+        return in_range(value, gt=self.gt, ge=self.ge, lt=self.lt, le=self.le) and (
+            abs(value) <= PLAUSIBLE_MAGNITUDE)
+
+
+def _lines(path: Path) -> list[str]:
+    """The data lines of ``path`` (BOM stripped; blank and ``#`` comment lines dropped)."""
+    src = str(path)
+    try:
+        if path.exists() and not path.is_file() and not path.is_dir():
+            # a pipe or a device (/dev/zero) would block or never end
+            raise InputError(f"{src}: not a regular file (a pipe or a device); give a CSV file")
+        size = path.stat().st_size
+        if size > MAX_CSV_BYTES:
+            raise InputError(f"{src}: file is {size} bytes, at most {MAX_CSV_BYTES} are read")
+        with path.open(newline="", encoding="utf-8-sig") as fh:
+            return [ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")]
+    except FileNotFoundError:
+        raise InputError(f"{src}: file not found") from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{src}: not UTF-8 text (byte {exc.start} is "
+                         f"{exc.object[exc.start:exc.start + 1]!r}); "
+                         "save the table as UTF-8 CSV") from None
+    except (IsADirectoryError, PermissionError) as exc:
+        raise InputError(f"{src}: cannot read ({exc.__class__.__name__})") from None
+    except csv.Error as exc:
+        raise InputError(f"{src}: not a CSV file ({exc})") from None
+    except OSError as exc:
+        raise InputError(f"{src}: cannot read ({exc.strerror or exc.__class__.__name__})") from None
+
+
+def csv_header(path: str | Path) -> list[str]:
+    """The column names of a CSV file as :func:`read_csv` reads them (stripped, BOM removed)."""
+    lines = _lines(Path(path))
+    return [h.strip() for h in next(csv.reader(lines[:1]))] if lines else []
 
 
 def read_csv(
@@ -55,37 +99,68 @@ def read_csv(
     *,
     increasing: str | None = None,
     min_rows: int = 1,
+    key: Sequence[str] = (),
+    exclusive: Sequence[tuple[str, str]] = (),
 ) -> dict[str, np.ndarray | list[str]]:
     """Read ``path`` and validate it against ``columns`` (values in each column's SI unit).
 
     ``increasing`` names a numeric column that must be strictly increasing (a
     time or distance axis). Lines starting with ``#`` are comments. Optional
-    columns that are absent, or empty in a row, come back as NaN.
+    columns that are absent, or empty in a row, come back as NaN. ``key`` names
+    the columns that identify a row (a loader's name): two rows with the same key
+    are refused, whether they repeat or contradict each other. Each pair in
+    ``exclusive`` names two columns of which at most one may be given.
     Returns a dict column name -> array (float64) or list of str.
     """
     path = Path(path)
     src = str(path)
-    try:
-        with path.open(newline="", encoding="utf-8") as fh:
-            lines = [ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")]
-    except FileNotFoundError:
-        raise InputError(f"{src}: file not found") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
-        raise InputError(f"{src}: cannot read ({exc.__class__.__name__})") from None
+    lines = _lines(path)
     if not lines:
         raise InputError(f"{src}: file is empty (expected a header row and data rows)")
     reader = csv.reader(lines)
-    header = [h.strip() for h in next(reader)]
+    try:
+        header = [h.strip() for h in next(reader)]
+    except csv.Error as exc:
+        raise InputError(f"{src}: not a CSV file ({exc})") from None
+    repeated = sorted({h for h in header if header.count(h) > 1})
+    if repeated:
+        raise InputError(field="header", value=", ".join(repeated), source=src,
+                         allowed="each column named once (this name is repeated)")
+    for a, b in exclusive:
+        if a in header and b in header:
+            raise InputError(field=f"{a}/{b}", value="both columns", source=src,
+                             allowed=f"give {a} or {b}, not both")
     for col in columns:
         if col.required and col.name not in header:
+            hint = next((f"; the header is separated by '{sep}', use commas" for sep in ";\t|"
+                         if len(header) == 1 and sep in header[0]), "")
             raise InputError(
-                f"{src}: missing column '{col.name}' (columns present: {', '.join(header)})"
+                f"{src}: missing column '{col.name}' (columns present: "
+                f"{short_repr(', '.join(header), 200)}{hint})"
             )
     index = {name: i for i, name in enumerate(header)}
     out: dict[str, list] = {c.name: [] for c in columns}
     n_rows = 0
-    for row_no, row in enumerate(reader, start=1):
+    keys: dict[tuple[str, ...], tuple[int, list[str]]] = {}
+    rows = enumerate(reader, start=1)
+    while True:
+        try:
+            row_no, row = next(rows)
+        except StopIteration:
+            break
+        except csv.Error as exc:
+            raise InputError(f"{src}, row {n_rows + 1}: not valid CSV ({exc})") from None
         n_rows += 1
+        if key and len(row) == len(header):
+            ident = tuple(row[index[k]].strip() for k in key if k in index)
+            if ident in keys:
+                first, other = keys[ident]
+                same = [c.strip() for c in other] == [c.strip() for c in row]
+                raise InputError(
+                    field="/".join(key), value=ident[0] if len(ident) == 1 else ident, source=src,
+                    row=row_no, allowed=f"one row per {'/'.join(key)} (row {first} has the same "
+                    + ("values: a duplicate)" if same else "key with different values: a conflict)"))
+            keys[ident] = (row_no, row)
         if len(row) != len(header):
             raise InputError(
                 f"{src}, row {row_no}: has {len(row)} fields, the header has {len(header)}"

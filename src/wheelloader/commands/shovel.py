@@ -9,7 +9,8 @@ from typing import Any
 import typer
 
 from ..errors import InputError
-from ._common import console, print_json, print_table
+from ..outputs import check_output_dir
+from ._common import check_scheduler, check_threads, console, print_json, print_table
 
 app = typer.Typer(help="Shoveling simulation: the bucket driven into a pile (DEM).", no_args_is_help=True)
 
@@ -30,8 +31,7 @@ _JSON = typer.Option(False, "--json", help="Print one JSON object (SI units).")
 
 def _out_dir(path: Path) -> Path:
     """Create the output directory, refusing a file, or a place that cannot be written."""
-    if path.exists() and not path.is_dir():
-        raise InputError(field="--out", value=str(path), allowed="a directory (this is a file)")
+    check_output_dir(path, "--out")
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -44,12 +44,7 @@ def _out_dir(path: Path) -> Path:
 
 
 def _threads(threads: int | None) -> int | None:
-    if threads is None:
-        return None
-    cores = os.cpu_count() or 1
-    if not 1 <= threads <= cores:
-        raise InputError(field="--threads", value=threads, allowed=f"1 to {cores} (this machine's cores)")
-    return threads
+    return check_threads(threads)
 
 
 def _inputs(class_name: str, material_file: Path, *pile_options: Any) -> tuple[Any, Any, Any]:
@@ -130,6 +125,7 @@ def pile(
     json_out: bool = _JSON,
 ) -> None:
     """Build (or read from the cache) the pile a class's shovel pass runs in."""
+    check_output_dir(cache, "--cache")
     machine, mat, spec = _inputs(
         class_name, material, pile_file, scale, slice_width, full_width, height, shape, face_angle, seed
     )
@@ -190,6 +186,8 @@ def simulate(
     from ..shovel import simulate as run_pass
     from ..shovel.output import summary_rows, write_outputs
 
+    check_output_dir(out, "--out")
+    check_output_dir(cache, "--cache")
     machine, mat, spec = _inputs(class_name, material, pile_file, scale, slice_width, full_width)
     pass_kw = {}
     if speed is not None:
@@ -269,8 +267,11 @@ def table(
 
     names = check_classes([c for c in classes.split(",") if c.strip()])
     check_scale(scale)
+    check_output_dir(out, "--out")
+    check_output_dir(cache, "--cache")
     if workers < 1:
         raise InputError(field="--workers", value=workers, allowed="at least 1")
+    check_scheduler(scheduler)
     n_threads = _threads(threads)
     mat = load_bulk_material(material)
     rows = read_measurements(measured if measured is not None else bundled_measurements_path())
@@ -348,6 +349,8 @@ def cosim(
     from ..shovel.cosim import check_interval, run_strategies, vehicle_for
     from ..shovel.table import check_scale
 
+    check_output_dir(out, "--out")
+    check_output_dir(cache, "--cache")
     machine = load_class(class_name)
     vehicle_for(machine)
     if not all_strategies and strategy not in STRATEGY_NAMES:
