@@ -40,7 +40,8 @@ def test_every_value_has_a_source_or_is_marked_designed(name):
             if value is None:
                 continue
             assert path in cfg.provenance, path
-            assert cfg.provenance[path] == "designed" or cfg.provenance[path].startswith(("designed:", "source:"))
+            prov = cfg.provenance[path]
+            assert prov == "designed" or prov.startswith(("designed:", "source:"))
 
 
 def test_paper_machine_figures_are_sourced():

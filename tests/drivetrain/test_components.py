@@ -140,7 +140,8 @@ def test_the_drivetrain_and_the_bucket_catalog_see_one_35t_machine():
     assert (v.payload_ahead_of_front_axle, v.payload_height) == pytest.approx(tuple(centroid), abs=1e-12)
     # the shovel point lies on the bucket, between its hinge pin and its cutting edge
     dig = machine.linkage.solve(*machine.dig_strokes)
-    assert dig.hinge[0] < v.shovel_point_ahead_of_front_axle < dig.bucket_point(machine.bucket.cutting_edge)[0]
+    edge = dig.bucket_point(machine.bucket.cutting_edge)
+    assert dig.hinge[0] < v.shovel_point_ahead_of_front_axle < edge[0]
 
 
 def test_one_gravity_constant():

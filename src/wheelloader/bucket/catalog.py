@@ -11,9 +11,7 @@ from __future__ import annotations
 from functools import cache
 from importlib.resources import files
 
-import yaml
-
-from ..config import validate_mapping
+from ..config import parse_yaml, validate_mapping
 from ..errors import InputError
 from .machine import Machine, MachineConfig
 
@@ -32,7 +30,7 @@ def class_config(name: str) -> MachineConfig:
     if name not in CLASS_NAMES:
         raise InputError(field="class", value=name, allowed=f"one of {', '.join(CLASS_NAMES)}")
     res = _data_dir() / f"loader_{name}.yaml"
-    data = yaml.safe_load(res.read_text(encoding="utf-8"))
+    data = parse_yaml(res.read_text(encoding="utf-8"), f"loader_{name}.yaml")
     return validate_mapping(MachineConfig, data, source=f"loader_{name}.yaml")
 
 

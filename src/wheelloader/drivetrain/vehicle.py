@@ -13,11 +13,10 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import yaml
 from pydantic import Field, ValidationError, ValidationInfo, field_validator, model_validator
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
-from ..config import ConfigModel, load_yaml, quantity, validate_mapping
+from ..config import ConfigModel, load_yaml, quantity, read_yaml, validate_mapping
 from ..constants import GRAVITY
 from ..errors import InputError
 from .components import DieselEngine, Generator, Inverter, PumpMotor, Reducer, TractionMotor
@@ -191,7 +190,8 @@ class Vehicle(ConfigModel):
 
         name = data["machine"]
         if name not in CLASS_NAMES:
-            _refuse(("machine",), name, f"not a loader class of the catalog; allowed: {', '.join(CLASS_NAMES)}")
+            _refuse(("machine",), name,
+                    f"not a loader class of the catalog; allowed: {', '.join(CLASS_NAMES)}")
         return _with_machine(data, machine_figures(load_class(name)), name)
 
     # Cross-field checks as field validators (earlier fields are in ``info.data``), so that an
@@ -343,7 +343,7 @@ def load_vehicle(name_or_path: str | Path = "35t") -> Vehicle:
 
 
 def _grounds_raw() -> dict:
-    return yaml.safe_load((_data_dir() / "grounds.yaml").read_text(encoding="utf-8"))
+    return read_yaml(_data_dir() / "grounds.yaml")
 
 
 def ground_names() -> list[str]:
