@@ -18,6 +18,7 @@ from typer.core import TyperGroup
 
 from . import __version__
 from .commands import bucket, calibrate, dem, empirical, power, shovel
+from .commands import run as run_command
 from .errors import InputError, SimulationError
 
 # (command name, command module, one-line help); explicit imports, so a broken module fails loudly
@@ -83,9 +84,17 @@ def demo(
         typer.echo(line)
 
 
+# (command name, function, one-line help): single commands beside the groups
+COMMANDS: list[tuple[str, object, str]] = [
+    ("run", run_command.run, "Run a project file: one command, one report."),
+]
+
+
 def _mount_groups() -> None:
     for name, module, help_text in COMMAND_GROUPS:
         app.add_typer(module.app, name=name, help=help_text)  # type: ignore[attr-defined]
+    for name, function, help_text in COMMANDS:
+        app.command(name, help=help_text)(function)  # type: ignore[arg-type]
 
 
 _mount_groups()
