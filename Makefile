@@ -4,7 +4,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT ?= out
 
-.PHONY: demo test test-fast validate lint install clean api-docs
+.PHONY: demo test test-fast validate lint install clean api-docs browser
 
 $(STAMP): pyproject.toml scripts/ensure-venv.sh
 	bash scripts/ensure-venv.sh $(VENV)
@@ -14,10 +14,20 @@ $(STAMP): pyproject.toml scripts/ensure-venv.sh
 
 install: $(STAMP)
 
+# the project runner on the bundled demo project (examples/projects/demo.yaml): report in $(OUT)/report.html
 demo: $(STAMP)
-	$(VENV)/bin/wheelloader demo --out $(OUT)
+	$(VENV)/bin/wheelloader run examples/projects/demo.yaml --out $(OUT)
 
-test: $(STAMP)
+# headless Chromium for the report's browser test (tests/project/test_browser.py): installed
+# when missing and we are root, otherwise that test skips and says why
+browser:
+	@command -v chromium >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    apt-get install -y -q chromium >/dev/null 2>&1 || { apt-get update -q >/dev/null 2>&1 && \
+	      apt-get install -y -q chromium >/dev/null 2>&1; } || echo "chromium could not be installed: the browser test skips"; \
+	  else echo "chromium missing (not root or no apt-get): the browser test skips"; fi; }
+
+test: $(STAMP) browser
 	$(VENV)/bin/ruff check .
 	$(PY) -m pytest -m "not validation"
 

@@ -235,7 +235,7 @@ def _run_stage(
     wall = time.perf_counter() - t0
     result = {**result, "timing": {"wall_s": wall}}
     path = store.save(stage.name, key, inputs, result)
-    stored, _ = store.load(stage.name, key)  # the stored form (NaN as strings), as a rerun sees it
+    stored, _ = store.load(stage.name, key)  # the stored form (NaN as null), as a rerun sees it
     results[stage.name] = stored if stored is not None else result
     status = "recomputed" if state.startswith("corrupt") else "computed"
     log.info("stage %s: %s in %.1f s", stage.name, status, wall)

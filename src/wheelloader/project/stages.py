@@ -69,7 +69,8 @@ class StageContext:
         link = folder / "store"
         if not link.exists():
             try:
-                os.symlink(shared.resolve(), link, target_is_directory=True)
+                # relative, so the output folder may be moved
+                os.symlink(Path("..") / "store", link, target_is_directory=True)
             except OSError:  # no symbolic links here: the store stays per key
                 link.mkdir(exist_ok=True)
         return folder

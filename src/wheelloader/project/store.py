@@ -31,7 +31,8 @@ VOLATILE_KEYS = frozenset(
 
 
 def _clean(obj: Any) -> Any:
-    """JSON-ready form with non-finite floats as strings (JSON has no NaN)."""
+    """JSON-ready form (:func:`~wheelloader.results.to_jsonable`: NaN and inf become null, JSON has
+    neither)."""
     obj = to_jsonable(obj)
     if isinstance(obj, float) and not math.isfinite(obj):
         return repr(obj)
@@ -43,7 +44,7 @@ def _clean(obj: Any) -> Any:
 
 
 def canonical_json(obj: Any) -> str:
-    """``obj`` as canonical JSON (sorted keys, no spaces, NaN/inf as strings)."""
+    """``obj`` as canonical JSON (sorted keys, no spaces, NaN/inf as null)."""
     return json.dumps(_clean(obj), sort_keys=True, separators=(",", ":"), allow_nan=False)
 
 
