@@ -23,6 +23,17 @@ def _records(out):
     )
 
 
+def _ok(out):
+    """Runs stored as finished successfully (a record being replaced may be read half-way: skipped)."""
+    n = 0
+    for _, text in _records(out).values():
+        try:
+            n += json.loads(text)["status"] == "ok"
+        except ValueError:
+            pass
+    return n
+
+
 def _numbers(out):
     data = json.loads((out / "report.json").read_text())["results"]
     for stage in data.values():
@@ -46,7 +57,7 @@ def test_killed_run_resumes_without_running_a_dem_run_twice(tiny_run, tmp_path):
         cmd, env=env, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE
     )
     t0 = time.monotonic()
-    while len(_records(out)) < 2 and proc.poll() is None and time.monotonic() - t0 < 600:
+    while _ok(out) < 2 and proc.poll() is None and time.monotonic() - t0 < 600:
         time.sleep(0.2)
     assert proc.poll() is None, "the run ended before it could be killed mid-sweep"
     os.killpg(proc.pid, signal.SIGKILL)  # the whole group: the CLI and its sweep workers
@@ -57,10 +68,18 @@ def test_killed_run_resumes_without_running_a_dem_run_twice(tiny_run, tmp_path):
     second = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=600)
     assert second.returncode == 0, second.stderr
     after = _records(out)
-    # every run finished before the kill was kept as it was (same file, same time): none ran twice
-    assert {k: after[k] for k in done} == done
-    assert len(after) == 8
-    assert all(json.loads(v)["attempts"] == 1 for _, v in after.values())
+    # every run that had finished before the kill (status ok, or failed after its retry) was kept
+    # as it was, same file and time: none ran again
+    finished = {k: v for k, v in done.items() if json.loads(v[1])["status"] in ("ok", "failed")}
+    assert finished and {k: after[k] for k in finished} == finished
+    # and no run was attempted more often than in the uninterrupted run (a first attempt that
+    # failed before the kill is retried once, as it is there)
+    ref_records = _records(ref_out)
+    assert set(after) == set(ref_records) and len(after) == 8
+
+    def attempts(records):
+        return {k: json.loads(v)["attempts"] for k, (_, v) in records.items()}
+
+    assert attempts(after) == attempts(ref_records)
     # the same report numbers as the uninterrupted run of the same project (its runs in one process)
     assert _numbers(out) == _numbers(ref_out)
-    assert set(after) == set(_records(ref_out))
