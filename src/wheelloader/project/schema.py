@@ -30,6 +30,7 @@ __all__ = [
     "Project",
     "MaterialSection",
     "StaticCalibrationSection",
+    "PaperCalibrationSection",
     "MechanicalSection",
     "TableSection",
     "CosimSection",
@@ -42,6 +43,7 @@ __all__ = [
 #: the computations a project can ask for, in the order they run
 COMPUTATIONS = (
     "static_calibration",
+    "paper_calibration",
     "mechanical_calibration",
     "shovel_table",
     "cosimulation",
@@ -97,6 +99,32 @@ class StaticCalibrationSection(ConfigModel):
     tolerance_deg: float = quantity(1.0, unit="deg", gt=0, le=10, description="accepted repose-angle error")
     count: int | None = Field(
         None, ge=50, le=200000, description="particles per repose test [1] (absent: the material file's)"
+    )
+
+
+class PaperCalibrationSection(ConfigModel):
+    """The paper's own static calibration on the DEM, beside the Bayesian one (PAPER section 5,
+    steps 2-3): the six-factor screening (2^(6-1) fractional factorial + centre points, 0.5x and
+    1.5x the file's values), the three calibration factors taken from its result (the largest
+    main effects, the particle density left to the density calibration), their full factorial
+    and the BP network's inverse, verified by one DEM run."""
+
+    levels: int = Field(
+        4,
+        ge=2,
+        le=6,
+        description="levels per factor of the full factorial [1] "
+        "(the paper's 4: 4^3 = 64 runs), allowed [2, 6]",
+    )
+    center_points: int = Field(
+        3, ge=0, le=16, description="centre runs of the screening [1], allowed [0, 16]"
+    )
+    count: int | None = Field(
+        None,
+        ge=50,
+        le=200000,
+        description="particles per repose test [1] "
+        "(absent: the static calibration's, else the material file's)",
     )
 
 
@@ -197,11 +225,17 @@ class RunSection(ConfigModel):
 
     compute: list[
         Literal[
-            "static_calibration", "mechanical_calibration", "shovel_table", "cosimulation", "power_matching"
+            "static_calibration",
+            "paper_calibration",
+            "mechanical_calibration",
+            "shovel_table",
+            "cosimulation",
+            "power_matching",
         ]
     ] = Field(
-        default_factory=lambda: list(COMPUTATIONS),
-        description="computations to run; the mechanical calibration runs only with a mechanical section",
+        default_factory=lambda: [c for c in COMPUTATIONS if c != "paper_calibration"],
+        description="computations to run (default: all but the paper's calibration sequence, ~100 repose "
+        "tests); the mechanical calibration runs only with a mechanical section",
     )
     workers: int | None = Field(
         None, ge=1, le=1024, description="local worker processes of the sweeps [1] (absent: the cores)"
@@ -215,6 +249,7 @@ class Project(ConfigModel):
     name: str = Field("project", min_length=1, max_length=80, description="title of the report")
     material: MaterialSection
     static_calibration: StaticCalibrationSection = Field(default_factory=StaticCalibrationSection)
+    paper_calibration: PaperCalibrationSection = Field(default_factory=PaperCalibrationSection)
     mechanical: MechanicalSection | None = None
     table: TableSection = Field(default_factory=TableSection)
     cosimulation: CosimSection = Field(default_factory=CosimSection)

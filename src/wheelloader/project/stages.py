@@ -8,6 +8,13 @@ Stages (in order; each names the upstream stages whose results it reads):
 ``static_calibration``     restitution, static and rolling friction from the angle of repose
                            (:func:`wheelloader.calibration.workflow.calibrate_bulk_material`;
                            step 3; its DEM runs in a resumable sweep store)
+``paper_screening``       the paper's six-factor screening on DEM repose tests (step 2;
+                           :func:`wheelloader.calibration.workflow.screen_material`)
+``paper_factorial``        the factors the screening picks (:func:`chosen_factors`), their full
+                           factorial and the BP network's inverse (step 3 as the paper did it;
+                           :func:`wheelloader.calibration.calibrate`, method ``bp``); with the two
+                           above only when ``paper_calibration`` is asked for, beside the
+                           Bayesian result (downstream stages take the Bayesian one)
 ``mechanical_calibration`` the particle-bucket interaction from measured cylinder curves or a
                            measured shovel force (:func:`wheelloader.calibration.calibrate_mechanical`;
                            steps 4-5); only with a ``mechanical`` section
@@ -38,7 +45,7 @@ import numpy as np
 
 from .schema import LoadedProject
 
-__all__ = ["Stage", "StageContext", "STAGES", "stage_inputs"]
+__all__ = ["Stage", "StageContext", "STAGES", "stage_inputs", "chosen_factors"]
 
 #: most points of a curve kept in a stage result (and so in the report's JSON)
 MAX_CURVE_POINTS = 600
@@ -195,6 +202,112 @@ def _static_run(ctx: StageContext, lp: LoadedProject, up: Mapping[str, dict]) ->
         "runs": runs,
         "bounds": {k: list(v) for k, v in cfg.calibration.bounds.items()},
         "seed_scatter_deg": cfg.calibration.seed_scatter_deg,
+    }
+
+
+# ----------------------------------------------------------------------------- the paper's sequence
+def _paper_count(lp: LoadedProject) -> int | None:
+    return lp.project.paper_calibration.count or lp.project.static_calibration.count
+
+
+def _screening_inputs(lp: LoadedProject) -> dict[str, Any]:
+    sec = lp.project.paper_calibration
+    return {
+        "material": _material_dump(lp.material),
+        "center_points": sec.center_points,
+        "count": _paper_count(lp),
+        "seed": lp.project.run.seed,
+    }
+
+
+def _density_only(lp: LoadedProject, up: Mapping[str, dict]) -> Any:
+    """The material the paper's sequence starts from: after the density calibration only."""
+    return _material(lp, {k: v for k, v in up.items() if k == "density_calibration"})
+
+
+def _screening_run(ctx: StageContext, lp: LoadedProject, up: Mapping[str, dict]) -> dict[str, Any]:
+    from ..calibration.workflow import screen_material
+
+    sec = lp.project.paper_calibration
+    folder = ctx.keyed()
+    ctx.watch([folder / "store"], 32 + sec.center_points, "screening repose tests")
+    summary = screen_material(
+        _density_only(lp, up),
+        out_dir=folder,
+        kind="fractional",
+        center_points=sec.center_points,
+        seed=ctx.seed,
+        count=_paper_count(lp),
+        workers=ctx.workers,
+        scheduler=ctx.scheduler,
+        progress=False,
+    )
+    return {"summary": summary}
+
+
+def chosen_factors(screening: Mapping[str, Any], n: int = 3) -> list[str]:
+    """The calibration factors the screening picks: the ``n`` largest main effects on the repose
+    angle (its ranking), leaving out the particle density, which the density calibration sets
+    (PAPER section 5: the paper's screening found static and rolling friction dominant and took
+    restitution third)."""
+    return [f for f in screening["ranking"] if f != "particle_density"][:n]
+
+
+def _factorial_inputs(lp: LoadedProject) -> dict[str, Any]:
+    p = lp.project
+    return {
+        "levels": p.paper_calibration.levels,
+        "count": _paper_count(lp),
+        "repose_angle_deg": p.material.repose_angle_deg,
+        "tolerance_deg": p.static_calibration.tolerance_deg,
+        "seed": p.run.seed,
+    }
+
+
+def _factorial_run(ctx: StageContext, lp: LoadedProject, up: Mapping[str, dict]) -> dict[str, Any]:
+    from ..calibration.calibrate import calibrate
+    from ..calibration.designs import SCREENING_FACTORS
+    from ..calibration.repose import repose_simulation
+
+    p = lp.project
+    cfg = _density_only(lp, up)
+    factors = chosen_factors(up["paper_screening"]["summary"])
+    base = cfg.factor_values()
+    box = {}
+    for f in factors:  # the file's search box where it has one, else the screening's levels
+        if f in cfg.calibration.bounds:
+            box[f] = tuple(float(v) for v in cfg.calibration.bounds[f])
+        else:
+            spec = SCREENING_FACTORS[f]
+            box[f] = (spec.clip(0.5 * base[f]), spec.clip(1.5 * base[f]))
+    fixed: dict[str, Any] = {"material": cfg.model_dump(mode="json", exclude={"calibrated"})}
+    if _paper_count(lp) is not None:
+        fixed["count"] = int(_paper_count(lp))
+    folder = ctx.keyed()
+    levels = p.paper_calibration.levels
+    ctx.watch([folder / "store"], levels ** len(factors) + 1, "factorial repose tests")
+    result = calibrate(
+        repose_simulation,
+        {"repose_angle_deg": p.material.repose_angle_deg},
+        method="bp",
+        levels=levels,
+        bounds=box,
+        tolerances={"repose_angle_deg": p.static_calibration.tolerance_deg},
+        fixed_params=fixed,
+        seed=ctx.seed,
+        store=folder / "store",
+        workers=ctx.workers,
+        scheduler=ctx.scheduler,
+        progress=False,
+    )
+    runs = result.runs
+    cols = [c for c in (*factors, "repose_angle_deg", "phase") if c in runs]
+    return {
+        "factors": factors,
+        "bounds": {k: list(v) for k, v in box.items()},
+        "levels": levels,
+        "result": result.to_dict(),
+        "runs": runs[cols].to_dict(orient="records"),
     }
 
 
@@ -394,7 +507,9 @@ def _power_run(ctx: StageContext, lp: LoadedProject, up: Mapping[str, dict]) -> 
 
 
 def _has_bulk_density(lp: LoadedProject) -> bool:
-    return lp.wants("static_calibration") and lp.project.material.bulk_density_kg_m3 is not None
+    return (
+        lp.wants("static_calibration") or lp.wants("paper_calibration")
+    ) and lp.project.material.bulk_density_kg_m3 is not None
 
 
 STAGES: tuple[Stage, ...] = (
@@ -406,6 +521,22 @@ STAGES: tuple[Stage, ...] = (
         lambda lp: lp.wants("static_calibration"),
         _static_inputs,
         _static_run,
+    ),
+    Stage(
+        "paper_screening",
+        "screening (paper)",
+        ("density_calibration",),
+        lambda lp: lp.wants("paper_calibration"),
+        _screening_inputs,
+        _screening_run,
+    ),
+    Stage(
+        "paper_factorial",
+        "factorial + BP (paper)",
+        ("density_calibration", "paper_screening"),
+        lambda lp: lp.wants("paper_calibration"),
+        _factorial_inputs,
+        _factorial_run,
     ),
     Stage(
         "mechanical_calibration",

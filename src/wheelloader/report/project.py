@@ -244,6 +244,91 @@ def _calibration(rep: _Report, lp: Any, results: Mapping[str, dict]) -> None:
         )
 
 
+def _copy_png(rep: _Report, src: Any, name: str) -> Path | None:
+    """A stage's own PNG copied under ``figures/`` (None when it is not there)."""
+    if not src or not Path(src).exists():
+        return None
+    dst = rep.out / "figures" / name
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    dst.write_bytes(Path(src).read_bytes())
+    return dst
+
+
+def _paper(rep: _Report, results: Mapping[str, dict]) -> None:
+    scr, fac = results.get("paper_screening"), results.get("paper_factorial")
+    if not scr or not fac:
+        return
+    s = scr["summary"]
+    r = fac["result"]
+    sec = rep.section(
+        "paper",
+        "The paper's calibration sequence on the DEM",
+        "Paper section 5, steps 2-3, on real DEM repose tests: the six-factor screening "
+        "(0.5x and 1.5x the file's values), the calibration factors taken from its result, "
+        f"their {fac['levels']}^{len(fac['factors'])} full factorial and the BP network's "
+        "inverse, verified by one DEM run.",
+    )
+    rows = [
+        (f, fnum(s["main_effects"][f]), f in s.get("active", []), f in fac["factors"]) for f in s["ranking"]
+    ]
+    rep.table(
+        sec,
+        "screening",
+        f"Screening: main effects on the angle of repose [deg] (Lenth margin "
+        f"{fnum(s.get('margin_of_error')):.3g} deg); the factors chosen for the factorial",
+        ["factor", "main effect [deg]", "active", "chosen"],
+        rows,
+    )
+    rep.note(sec, str(s.get("conclusion", "")))
+    files = s.get("files") or {}
+    for key, name, caption in (
+        ("main_effects_plot", "screening_main_effects.png", "Screening: main effects"),
+        ("interaction_plot", "screening_interactions.png", "Screening: two-factor interactions"),
+    ):
+        dst = _copy_png(rep, files.get(key), name)
+        if dst is not None:
+            rep.figure(
+                sec,
+                name.removesuffix(".png"),
+                f"{caption} on the angle of repose",
+                "Each effect is a difference of means of single DEM runs; effects inside Lenth's "
+                "margin of error (95 %) are not told from the seed scatter.",
+                dst,
+            )
+    stat = results.get("static_calibration")
+    cols = ["method", "DEM runs", "wall time [s]", *fac["factors"], "angle of repose [deg]", "converged"]
+    rows = [
+        (
+            "paper: screening + factorial + BP",
+            int(s.get("runs", 0)) + int(r["dem_runs"]),
+            fnum(scr.get("timing", {}).get("wall_s")) + fnum(fac.get("timing", {}).get("wall_s")),
+            *[fnum(r["params"].get(f)) for f in fac["factors"]],
+            fnum(r["simulated"].get("repose_angle_deg")),
+            r["converged"],
+        )
+    ]
+    if stat:
+        b = stat["summary"]
+        rows.append(
+            (
+                f"{b['method']} (this project's calibration)",
+                int(b["dem_runs"]),
+                fnum(stat.get("timing", {}).get("wall_s")),
+                *[fnum(b.get(f)) for f in fac["factors"]],
+                fnum(b["repose_angle_deg"]),
+                b["converged"],
+            )
+        )
+    rep.table(
+        sec,
+        "paper_vs_bayes",
+        "The paper's sequence beside this project's calibration: result and cost",
+        cols,
+        rows,
+    )
+    rep.note(sec, str(r.get("note", "")))
+
+
 def _mechanical(rep: _Report, results: Mapping[str, dict]) -> None:
     mech = results.get("mechanical_calibration")
     if not mech:
@@ -552,6 +637,7 @@ def report_data(
     rep = _Report(out)
     _inputs(rep, lp)
     _calibration(rep, lp, results)
+    _paper(rep, results)
     _mechanical(rep, results)
     _table(rep, results)
     _cosim(rep, results)
