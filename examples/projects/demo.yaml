@@ -10,10 +10,10 @@
 name: wheelloader demo - crushed ore, 5 t and 35 t
 material:
   file: ore-site.yaml            # the bundled ore with the slice repose test
-  repose_angle_deg: 45.0         # measured angle of repose [deg]
+  repose_angle_deg: 52.0         # measured angle of repose [deg] (slice test)
 static_calibration:
   method: bayes
-  budget: 10                     # 8 Latin-hypercube tests on both cores + 2 sequential [1]
+  budget: 9                      # 8 Latin-hypercube tests on both cores + 1 verification [1]
   tolerance_deg: 1.0             # 1.6 x the test's seed scatter of 0.61 deg
 table:
   classes: [5t, 35t]
@@ -25,4 +25,5 @@ drivetrain:
   vehicle: 35t                   # the bundled 35 t electric loader (or a vehicle YAML)
 run:
   compute: [static_calibration, shovel_table, cosimulation, power_matching]
+  workers: 2                     # sweep processes, one DEM thread each [1]
   seed: 0

@@ -1,7 +1,9 @@
 # The bundled crushed ore (examples/materials/ore.yaml) with the low-noise slice repose test of
 # the project examples (examples/projects/*.yaml): 1500 particles poured onto a raised strip in
 # a slice periodic along the ridge, 6 particle diameters long, ~23 s per test on one core; its
-# seed-to-seed scatter is 0.61 deg (6 seeds, wheelloader.calibration.demo). SI units throughout.
+# seed-to-seed scatter is 0.61 deg (6 seeds, wheelloader.calibration.demo). Over the calibration
+# box below this test gave 48-57 deg (10 Latin-hypercube and search runs of the demo project): a
+# measured angle outside that range cannot be met by these particles. SI units throughout.
 #
 # Particle size and stiffness are chosen so one repose test runs in seconds to minutes on
 # 2 cores: real ore is stiffer (G ~ 1e9-1e10 Pa) but the repose angle is nearly

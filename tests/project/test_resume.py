@@ -67,6 +67,7 @@ def test_killed_run_resumes_without_running_a_dem_run_twice(tiny_run, tmp_path):
     assert not (out / "report.html").exists()
     second = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=600)
     assert second.returncode == 0, second.stderr
+    assert second.stdout == "" and second.stderr == ""  # --quiet: nothing but errors
     after = _records(out)
     # every run that had finished before the kill (status ok, or failed after its retry) was kept
     # as it was, same file and time: none ran again

@@ -97,3 +97,36 @@ def test_corrupt_stored_stage_is_recomputed_from_the_stored_dem_runs(tiny_run, t
     assert a["summary"]["repose_angle_deg"] == b["summary"]["repose_angle_deg"]
     assert a["material"] == b["material"]
     assert "corrupt" in (out2 / "run.log").read_text()
+
+
+@pytest.mark.slow
+def test_scheduler_runs_the_missing_dem_runs_on_dask(tiny_run, tmp_path):
+    """``--scheduler``: the sweeps go to a Dask scheduler at that address; two stored runs are
+    removed, run again there, and the stage's numbers are those of the local run."""
+    from distributed import LocalCluster
+
+    project, out, first = tiny_run
+    out2 = tmp_path / "copy"
+    shutil.copytree(out, out2)
+    shutil.rmtree(out2 / "stages" / "static_calibration")
+    records = sorted((out2 / "work" / "static_calibration" / "store" / "records").glob("*.json"))
+    removed = {p.name for p in records[:2]}
+    for p in records[:2]:
+        p.unlink()
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        again = run_project(project, out2, scheduler=cluster.scheduler_address)
+    assert again.stages["static_calibration"].status == "computed"
+    assert set(_records(out2)) == set(_records(out)) and removed <= set(_records(out2))
+    a, b = first.results["static_calibration"]["summary"], again.results["static_calibration"]["summary"]
+    for key in ("repose_angle_deg", "restitution", "static_friction", "rolling_friction", "dem_runs"):
+        assert a[key] == b[key]
+    assert again.stages["power_matching"].status == "reused"
+
+
+def test_scheduler_must_be_an_address(tiny_run, tmp_path):
+    from wheelloader.errors import InputError
+
+    project, _, _ = tiny_run
+    with pytest.raises(InputError, match="--scheduler"):
+        run_project(project, tmp_path / "o", scheduler="localhost:8786")
+    assert not (tmp_path / "o").exists()

@@ -120,3 +120,4 @@ def test_bundled_projects_validate():
     full = load_project(ROOT / "examples" / "projects" / "full.yaml")
     assert len(full.project.table.classes) == 7 and full.wants("mechanical_calibration")
     assert full.project.mechanical.shovel_force_N == 160e3  # the paper's 5 t measurement
+    assert full.wants("paper_calibration") and not demo.wants("paper_calibration")
