@@ -58,7 +58,7 @@ def test_stages_match_their_apis_run_directly(tiny_run):
 def test_rerun_reuses_every_stage_and_changed_input_reruns_downstream_only(tiny_run, tmp_path):
     project, out, first = tiny_run
     out2 = tmp_path / "copy"
-    shutil.copytree(out, out2)
+    shutil.copytree(out, out2, symlinks=True)
     before = _records(out2)
     again = run_project(project, out2)
     assert {k: v.status for k, v in again.stages.items()} == {
@@ -83,7 +83,7 @@ def test_rerun_reuses_every_stage_and_changed_input_reruns_downstream_only(tiny_
 def test_corrupt_stored_stage_is_recomputed_from_the_stored_dem_runs(tiny_run, tmp_path):
     project, out, first = tiny_run
     out2 = tmp_path / "copy"
-    shutil.copytree(out, out2)
+    shutil.copytree(out, out2, symlinks=True)
     stored = out2 / "stages" / "static_calibration" / f"{first.stages['static_calibration'].key}.json"
     text = stored.read_text()
     stored.write_text(text[: len(text) // 3])  # a truncated file
@@ -107,7 +107,7 @@ def test_scheduler_runs_the_missing_dem_runs_on_dask(tiny_run, tmp_path):
 
     project, out, first = tiny_run
     out2 = tmp_path / "copy"
-    shutil.copytree(out, out2)
+    shutil.copytree(out, out2, symlinks=True)
     shutil.rmtree(out2 / "stages" / "static_calibration")
     records = sorted((out2 / "work" / "static_calibration" / "store" / "records").glob("*.json"))
     removed = {p.name for p in records[:2]}
