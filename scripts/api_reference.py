@@ -23,7 +23,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-SUBPACKAGES = ("bucket", "calibration", "dem", "drivetrain", "empirical", "report", "shovel")
+SUBPACKAGES = ("bucket", "calibration", "dem", "drivetrain", "empirical", "project", "report", "shovel")
 """The sub-packages of ``wheelloader`` that get a page each."""
 CORE_MODULES = ("config", "constants", "errors", "results", "tables", "validation")
 """The shared top-level modules, documented together on ``wheelloader.md``."""

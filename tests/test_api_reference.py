@@ -24,7 +24,7 @@ api = _load_generator()
 PAGES = api.all_entries()
 
 # Sub-packages whose callables taking or returning a float must name a unit in their docstring.
-UNIT_CHECKED = {"bucket.md", "drivetrain.md", "empirical.md", "report.md", "wheelloader.md"}
+UNIT_CHECKED = {"bucket.md", "drivetrain.md", "empirical.md", "project.md", "report.md", "wheelloader.md"}
 # A unit in brackets ([m], [-]), "SI", or a unit symbol of the quantities the toolkit handles.
 UNIT = re.compile(r"\[[^\]]+\]|\bSI\b|dimensionless|\b(?:m|s|N|kg|Pa|W|J|rad|deg|kN|kW|N m|m/s|m\^3)\b")
 # Public names of other owners' sub-packages still without a docstring on this branch; the

@@ -40,7 +40,6 @@ __all__ = [
     "load_project",
 ]
 
-#: the computations a project can ask for, in the order they run
 COMPUTATIONS = (
     "static_calibration",
     "paper_calibration",
@@ -49,6 +48,7 @@ COMPUTATIONS = (
     "cosimulation",
     "power_matching",
 )
+"""The computations a project can ask for (``run.compute``), in the order they run."""
 
 
 def _catalog_class(value: str) -> str:
@@ -247,14 +247,20 @@ class Project(ConfigModel):
     """A design job (module doc): material and site tests in, report out."""
 
     name: str = Field("project", min_length=1, max_length=80, description="title of the report")
-    material: MaterialSection
-    static_calibration: StaticCalibrationSection = Field(default_factory=StaticCalibrationSection)
-    paper_calibration: PaperCalibrationSection = Field(default_factory=PaperCalibrationSection)
-    mechanical: MechanicalSection | None = None
-    table: TableSection = Field(default_factory=TableSection)
-    cosimulation: CosimSection = Field(default_factory=CosimSection)
-    drivetrain: DrivetrainSection = Field(default_factory=DrivetrainSection)
-    run: RunSection = Field(default_factory=RunSection)
+    material: MaterialSection = Field(..., description="the bulk material and its site measurements")
+    static_calibration: StaticCalibrationSection = Field(
+        default_factory=StaticCalibrationSection, description="how the static calibration searches"
+    )
+    paper_calibration: PaperCalibrationSection = Field(
+        default_factory=PaperCalibrationSection, description="the paper's screening + factorial + BP sequence"
+    )
+    mechanical: MechanicalSection | None = Field(
+        None, description="machine measurement for the mechanical calibration (absent: none runs)"
+    )
+    table: TableSection = Field(default_factory=TableSection, description="the shovel-force table")
+    cosimulation: CosimSection = Field(default_factory=CosimSection, description="the coupled pass")
+    drivetrain: DrivetrainSection = Field(default_factory=DrivetrainSection, description="the drivetrain")
+    run: RunSection = Field(default_factory=RunSection, description="computations, workers, seed")
 
 
 class LoadedProject:
