@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 
 import pytest
-from tiny_project import TINY, write_project
+from tiny_project import SOFT, TINY, write_project
 
 from wheelloader.project.stages import chosen_factors
 
@@ -25,7 +25,14 @@ def test_paper_sequence_on_the_dem(tmp_path):
     from wheelloader.project import run_project
     from wheelloader.project.progress import count_records
 
-    text = TINY.replace(
+    # spheres hold a slope by their rolling friction only: at half the test material's 0.1 they
+    # spread flat (no angle to measure), so the screening's baseline and the box start higher
+    soft = SOFT.read_text().replace("  rolling_friction: 0.1\n", "  rolling_friction: 0.3\n", 1)
+    soft = soft.replace("static_friction: [0.2, 1.0]", "static_friction: [0.3, 1.0]")
+    soft = soft.replace("rolling_friction: [0.02, 0.4]", "rolling_friction: [0.15, 0.45]")
+    material = tmp_path / "spheres.yaml"
+    material.write_text(soft)
+    text = TINY.replace(str(SOFT), str(material)).replace(
         "compute: [static_calibration, power_matching]", "compute: [static_calibration, paper_calibration]"
     ).replace("run:\n", "paper_calibration:\n  levels: 2\n  center_points: 1\nrun:\n")
     out = tmp_path / "out"
