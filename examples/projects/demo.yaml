@@ -4,7 +4,7 @@
 #
 # Crushed ore measured on site (angle of repose), the static calibration on the DEM (a small
 # Bayesian search, its first batch of repose tests on both cores), the shovel force of two
-# classes in a coarse pile (s = 10), the coupled pass of the 35 t loader in the same pile, and
+# classes in a coarse pile (s = 12), the coupled pass of the 35 t loader in the same pile, and
 # the power matching of its four wheel motors against that pass. Paths are relative to this
 # file; units SI, angles in degrees (docs/project.md describes every field).
 name: wheelloader demo - crushed ore, 5 t and 35 t
@@ -17,7 +17,7 @@ static_calibration:
   tolerance_deg: 1.0             # 1.6 x the test's seed scatter of 0.61 deg
 table:
   classes: [5t, 35t]
-  scale: 10.0                    # coarse-graining factor of the piles [1]
+  scale: 12.0                    # coarse-graining factor of the piles [1]
 cosimulation:
   class: 35t                     # the class with a drivetrain
   strategies: [slip-control]

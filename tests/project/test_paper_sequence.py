@@ -25,16 +25,18 @@ def test_paper_sequence_on_the_dem(tmp_path):
     from wheelloader.project import run_project
     from wheelloader.project.progress import count_records
 
-    # spheres hold a slope by their rolling friction only: at half the test material's 0.1 they
-    # spread flat (no angle to measure), so the screening's baseline and the box start higher
-    soft = SOFT.read_text().replace("  rolling_friction: 0.1\n", "  rolling_friction: 0.3\n", 1)
-    soft = soft.replace("static_friction: [0.2, 1.0]", "static_friction: [0.3, 1.0]")
-    soft = soft.replace("rolling_friction: [0.02, 0.4]", "rolling_friction: [0.15, 0.45]")
+    # spheres hold a slope by their rolling friction: at half the test material's 0.1 (or with
+    # little sliding friction) they spread flat, no angle to measure; the screening's baseline
+    # (its runs at 0.5x and 1.5x) and the box are set where every run leaves a pile
+    soft = SOFT.read_text().replace("  rolling_friction: 0.1\n", "  rolling_friction: 0.4\n", 1)
+    soft = soft.replace("  static_friction: 0.5\n", "  static_friction: 0.7\n", 1)
+    soft = soft.replace("static_friction: [0.2, 1.0]", "static_friction: [0.4, 1.0]")
+    soft = soft.replace("rolling_friction: [0.02, 0.4]", "rolling_friction: [0.2, 0.6]")
     material = tmp_path / "spheres.yaml"
     material.write_text(soft)
     text = TINY.replace(str(SOFT), str(material)).replace(
         "compute: [static_calibration, power_matching]", "compute: [static_calibration, paper_calibration]"
-    ).replace("run:\n", "paper_calibration:\n  levels: 2\n  center_points: 1\nrun:\n")
+    ).replace("run:\n", "paper_calibration:\n  levels: 2\n  center_points: 1\n  count: 700\nrun:\n")
     out = tmp_path / "out"
     run = run_project(write_project(tmp_path, text), out)
     scr = run.results["paper_screening"]["summary"]
