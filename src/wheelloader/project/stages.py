@@ -66,7 +66,12 @@ class StageContext:
     key: str
     watch: Callable[[list[Path], int | None, str], None] = field(default=lambda dirs, total, unit: None)
 
-    def keyed(self, name: str = "") -> Path:
+    @property
+    def out(self) -> Path:
+        """The project's output folder (``work`` is ``OUT/work/<stage>``)."""
+        return self.work.parent.parent
+
+    def keyed(self) -> Path:
         """A folder for this stage's key (``work/<key>``) whose ``store`` is the stage's shared
         sweep store (``work/store``, linked), so DEM runs are reused across keys."""
         folder = self.work / self.key
@@ -468,8 +473,9 @@ def _cosim_run(ctx: StageContext, lp: LoadedProject, up: Mapping[str, dict]) -> 
         "summary": summary,
         "series": series,
         "class": co.machine_class,
-        "shovel_folder": str(folder / first / "shovel"),
-        "snapshot_png": str(snap) if snap.exists() else None,
+        # relative to the output folder, which may be moved
+        "shovel_folder": str((folder / first / "shovel").relative_to(ctx.out)),
+        "snapshot_png": str(snap.relative_to(ctx.out)) if snap.exists() else None,
     }
 
 
@@ -491,8 +497,8 @@ def _power_run(ctx: StageContext, lp: LoadedProject, up: Mapping[str, dict]) -> 
     source = "empirical Eq. 1 for the vehicle's bucket (no DEM pass of its class in this project)"
     co = up.get("cosimulation")
     table = up.get("shovel_table")
-    if co and Path(co["shovel_folder"], "timeseries.csv").exists():
-        force = ShovelForce.from_shovel_result(co["shovel_folder"])
+    if co and (ctx.out / co["shovel_folder"] / "timeseries.csv").exists():
+        force = ShovelForce.from_shovel_result(ctx.out / co["shovel_folder"])
         source = f"the co-simulated DEM pass of the {co['class']} ({lp.project.cosimulation.strategies[0]})"
     elif table:
         row = next((r for r in table["frame"] if r["class"] == lp.project.cosimulation.machine_class), None)

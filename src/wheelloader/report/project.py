@@ -518,7 +518,7 @@ def _cosim(rep: _Report, results: Mapping[str, dict]) -> None:
             f"relative scatter as the forces, about {DEM_PEAK_SCATTER:.1%} at the peak.",
             p,
         )
-    snap = co.get("snapshot_png")
+    snap = rep.out / co["snapshot_png"] if co.get("snapshot_png") else None
     if snap and Path(snap).exists():
         dst = rep.out / "figures" / "snapshot.png"
         dst.parent.mkdir(parents=True, exist_ok=True)
