@@ -28,6 +28,7 @@ from typer.core import TyperGroup
 
 from . import __version__
 from .commands import bucket, calibrate, dem, empirical, power, shovel
+from .commands import run as run_command
 from .errors import InputError, SimulationError, short_repr
 from .outputs import failure_checkpoints_in
 from .validation import PLAUSIBLE_MAGNITUDE
@@ -187,12 +188,20 @@ def _guard_numbers(group: typer.Typer) -> None:
         info.callback = guarded
 
 
+# (command name, function, one-line help): single commands beside the groups
+COMMANDS: list[tuple[str, object, str]] = [
+    ("run", run_command.run, "Run a project file: one command, one report."),
+]
+
+
 def _mount_groups() -> None:
     for name, module, help_text in COMMAND_GROUPS:
         group = module.app  # type: ignore[attr-defined]
         group.rich_markup_mode = None  # help text is plain: units such as [m] are not rich markup
         _guard_numbers(group)
         app.add_typer(group, name=name, help=help_text)
+    for name, function, help_text in COMMANDS:
+        app.command(name, help=help_text)(function)  # type: ignore[arg-type]
     _guard_numbers(app)
 
 
