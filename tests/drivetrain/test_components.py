@@ -85,10 +85,12 @@ def test_every_bundled_value_has_a_source_or_is_marked_designed(vehicle):
     assert all(s.startswith(("source:", "designed")) for s in vehicle.sources.values())
 
 
-def _write_modified(tmp_path: Path, **changes) -> Path:
-    """The bundled vehicle written out in full (every field given, no loader class), changed."""
-    data = load_vehicle("35t").model_dump(mode="json")
-    data["machine"] = None
+def _write_modified(tmp_path: Path, data: dict | None = None, **changes) -> Path:
+    """``data`` (default: the bundled vehicle written out in full, every field given, no loader
+    class) with ``changes`` (dotted paths) applied, written to a YAML file."""
+    if data is None:
+        data = load_vehicle("35t").model_dump(mode="json")
+        data["machine"] = None
     for key, value in changes.items():
         node = data
         *parents, leaf = key.split(".")
@@ -160,15 +162,7 @@ def test_one_gravity_constant():
     ({"machine": "36t"}, "machine = '36t': not a loader class"),
 ])
 def test_a_vehicle_on_a_loader_class_refuses_figures_that_contradict_it(tmp_path, change, message):
-    data = yaml.safe_load(bundled_vehicle_path("35t").read_text())
-    for key, value in change.items():
-        node = data
-        *parents, leaf = key.split(".")
-        for p in parents:
-            node = node[p]
-        node[leaf] = value
-    path = tmp_path / "vehicle.yaml"
-    path.write_text(yaml.safe_dump(data))
+    path = _write_modified(tmp_path, yaml.safe_load(bundled_vehicle_path("35t").read_text()), **change)
     with pytest.raises(InputError, match=message) as err:
         load_vehicle(path)
     assert "\n" not in str(err.value) and len(str(err.value)) < 250 + len(str(path))
