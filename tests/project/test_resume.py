@@ -44,6 +44,15 @@ def _numbers(out):
     return data
 
 
+def _flat(tree, prefix=""):
+    """A nested dict/list of a report as {path: value} (numbers compared with a tolerance)."""
+    if isinstance(tree, dict):
+        return {k: v for key, sub in tree.items() for k, v in _flat(sub, f"{prefix}.{key}").items()}
+    if isinstance(tree, list):
+        return {k: v for i, sub in enumerate(tree) for k, v in _flat(sub, f"{prefix}[{i}]").items()}
+    return {prefix: tree}
+
+
 @pytest.mark.slow
 @pytest.mark.timeout(900)
 def test_killed_run_resumes_without_running_a_dem_run_twice(tiny_run, tmp_path):
@@ -82,5 +91,17 @@ def test_killed_run_resumes_without_running_a_dem_run_twice(tiny_run, tmp_path):
         return {k: json.loads(v)["attempts"] for k, (_, v) in records.items()}
 
     assert attempts(after) == attempts(ref_records)
-    # the same report numbers as the uninterrupted run of the same project (its runs in one process)
-    assert _numbers(out) == _numbers(ref_out)
+    # the same report numbers as the uninterrupted run of the same project (its runs in one
+    # process): the DEM stages to the last bit; the power matching to 1e-4 (its optimiser, SLSQP
+    # in another process with its own BLAS threads, differs at 1e-10 in the split, which the
+    # verifying shovel run's adaptive steps carry to ~1e-5 in its slip figures)
+    resumed, reference = _numbers(out), _numbers(ref_out)
+    power = (resumed.pop("power_matching", None), reference.pop("power_matching", None))
+    assert resumed == reference
+    got, want = _flat(power[0]), _flat(power[1])
+    assert got.keys() == want.keys()
+    for key, value in want.items():
+        if isinstance(value, float):
+            assert got[key] == pytest.approx(value, rel=1e-4), key
+        else:
+            assert got[key] == value, key
