@@ -28,7 +28,8 @@ from pathlib import Path
 
 from .errors import InputError
 
-__all__ = ["check_output_dir", "check_output_file", "failure_checkpoints_in", "failure_folder"]
+__all__ = ["check_output_dir", "make_output_dir", "check_output_file", "failure_checkpoints_in",
+           "failure_folder"]
 
 
 def _nearest_existing(path: Path, option: str, given: Path) -> Path:
@@ -74,6 +75,26 @@ def check_output_dir(path: str | Path, option: str) -> Path:
             raise InputError(field=option, value=str(path), allowed="a writable folder")
         return path
     _check_creatable(path, option, "a folder")
+    return path
+
+
+def make_output_dir(path: str | Path, option: str) -> Path:
+    """:func:`check_output_dir`, then create the folder and write a probe file in it (the
+    permission bits do not tell for root or on a read-only mount); InputError naming ``option``
+    if it cannot be created or written. Returns the folder."""
+    path = check_output_dir(path, option)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(field=option, value=str(path),
+                         allowed=f"a folder that can be created ({exc.strerror})") from None
+    probe = path / ".write-probe"
+    try:
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise InputError(field=option, value=str(path),
+                         allowed=f"a writable folder ({exc.strerror})") from None
     return path
 
 

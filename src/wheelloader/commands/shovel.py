@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Any
 
 import typer
 
 from ..errors import InputError
-from ..outputs import check_output_dir
+from ..outputs import check_output_dir, make_output_dir
 from ._common import check_scheduler, check_threads, console, print_json, print_table
 
 app = typer.Typer(help="Shoveling simulation: the bucket driven into a pile (DEM).", no_args_is_help=True)
@@ -31,16 +30,7 @@ _JSON = typer.Option(False, "--json", help="Print one JSON object (SI units).")
 
 def _out_dir(path: Path) -> Path:
     """Create the output directory, refusing a file, or a place that cannot be written."""
-    check_output_dir(path, "--out")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(
-            field="--out", value=str(path), allowed=f"a directory that can be created ({exc.strerror})"
-        ) from None
-    if not os.access(path, os.W_OK):
-        raise InputError(field="--out", value=str(path), allowed="a writable directory")
-    return path
+    return make_output_dir(path, "--out")
 
 
 def _threads(threads: int | None) -> int | None:

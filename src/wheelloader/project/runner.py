@@ -20,7 +20,6 @@ run killed mid-sweep and started again redoes only the runs that were in flight.
 from __future__ import annotations
 
 import logging
-import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -28,6 +27,7 @@ from pathlib import Path
 from typing import Protocol
 
 from ..errors import InputError
+from ..outputs import make_output_dir
 from ..results import Result
 from .schema import LoadedProject, load_project
 from .stages import STAGES, Stage, StageContext
@@ -99,26 +99,7 @@ def code_stamp() -> str:
 def check_out_dir(path: str | Path) -> Path:
     """``path`` as a writable folder (created); InputError naming ``--out`` if it is a file or
     cannot be created or written."""
-    path = Path(path)
-    if path.exists() and not path.is_dir():
-        raise InputError(field="--out", value=str(path), allowed="a folder (this is a file)")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(
-            field="--out", value=str(path), allowed=f"a folder that can be created ({exc.strerror})"
-        ) from None
-    if not os.access(path, os.W_OK | os.X_OK):
-        raise InputError(field="--out", value=str(path), allowed="a writable folder")
-    probe = path / ".write-probe"
-    try:
-        probe.write_text("")
-        probe.unlink()
-    except OSError as exc:
-        raise InputError(
-            field="--out", value=str(path), allowed=f"a writable folder ({exc.strerror})"
-        ) from None
-    return path
+    return make_output_dir(path, "--out")
 
 
 def _attach_log(out_dir: Path) -> logging.Handler:
