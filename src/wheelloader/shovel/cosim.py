@@ -114,11 +114,14 @@ def vehicle_for(machine: Any) -> Any:
             allowed=f"a class with a drivetrain definition: {', '.join(sorted(_BUNDLED))}",
         )
     vehicle = load_vehicle(machine.name)
+    if vehicle.machine != machine.name:
+        raise InputError(field="machine", value=vehicle.machine, source=f"drivetrain of {machine.name}",
+                         allowed=f"the loader class {machine.name}")
     for path, (value, _) in machine_figures(machine).items():
         have = vehicle
         for part in path.split("."):
             have = getattr(have, part)
-        if vehicle.machine != machine.name or not math.isclose(have, value, rel_tol=1e-9, abs_tol=1e-12):
+        if not math.isclose(have, value, rel_tol=1e-9, abs_tol=1e-12):
             raise InputError(field=path, value=value, source=f"machine {machine.name}",
                              allowed=f"the drivetrain of {machine.name} is defined on the catalog class "
                                      f"({vehicle.machine}: {have:.6g}); use that machine")
